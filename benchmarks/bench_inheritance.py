@@ -33,18 +33,18 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ecosystem.life.individual import live  # noqa: E402
-from ecosystem.life.population import evolve  # noqa: E402
-from ecosystem.life.reproduction import Breeder  # noqa: E402
-from ecosystem.runs.config import (  # noqa: E402
+from ecosystem.experiment.config import (  # noqa: E402
     EvolveConfig,
     check_components,
     config_to_toml,
     load_config,
     with_overrides,
 )
+from ecosystem.experiment.store import IndividualRow, RunStore  # noqa: E402
+from ecosystem.life.individual import live  # noqa: E402
+from ecosystem.life.population import evolve  # noqa: E402
+from ecosystem.life.reproduction import Breeder  # noqa: E402
 from ecosystem.runs.executors import make_executor  # noqa: E402
-from ecosystem.runs.store import IndividualRow, RunStore  # noqa: E402
 
 MODES = ("lamarckian", "baldwinian")
 

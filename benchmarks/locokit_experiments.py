@@ -16,7 +16,7 @@ from pathlib import Path
 
 from bodies.locokit import quadruped_plan
 from ecosystem.cli.locokit import format_table
-from ecosystem.life import locokit_experiments as lk
+from ecosystem.studies import locokit as lk
 
 
 def main() -> None:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from genome.errors import TolError
 
-class BodyError(ValueError):
+
+class BodyError(TolError):
     """A bad body request: unknown reference body, unknown family catalog, bad body file."""
 
 

@@ -24,6 +24,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from genome.errors import TolError
+
 
 @dataclass(frozen=True, kw_only=True)
 class Sensors:
@@ -69,7 +71,7 @@ class BrainSpec(Protocol):
         ...
 
 
-class BrainError(ValueError):
+class BrainError(TolError):
     """A brain was asked for something it cannot do (unknown name, wrong parameter length...)."""
 
 

@@ -25,8 +25,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from genome.errors import TolError
 
-class LearnerError(ValueError):
+
+class LearnerError(TolError):
     """Bad learner input: unknown name, bounds of the wrong length, bad option..."""
 
 

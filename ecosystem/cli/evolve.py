@@ -22,9 +22,9 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.main import UserError
+from ecosystem.cli.errors import UserError
 from ecosystem.cli.progress import StderrProgress
-from ecosystem.runs.config import INHERITANCE_MODES, EvolveConfig
+from ecosystem.experiment.config import INHERITANCE_MODES, EvolveConfig
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
 
 def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """The config keys the command line sets."""
-    from ecosystem.runs.config import parse_assignment
+    from ecosystem.experiment.config import parse_assignment
 
     overrides: dict[str, Any] = dict(parse_assignment(text) for text in args.set)
     if args.inheritance is not None:
@@ -97,7 +97,7 @@ def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 def requested_config(args: argparse.Namespace, base: EvolveConfig | None = None) -> EvolveConfig:
     """The config file (or ``base``, or the built-in default) with the CLI overrides."""
-    from ecosystem.runs.config import load_config, with_overrides
+    from ecosystem.experiment.config import load_config, with_overrides
 
     if args.config is not None:
         config = load_config(args.config)
@@ -112,8 +112,8 @@ def default_run_directory(config: EvolveConfig) -> Path:
 
 def run_evolve(args: argparse.Namespace) -> int:
     """Check everything first (config, directory, executor), then create or open the run."""
-    from ecosystem.runs.config import check_components, config_to_toml
-    from ecosystem.runs.store import RunStore, check_new_run_directory
+    from ecosystem.experiment.config import check_components, config_to_toml
+    from ecosystem.experiment.store import RunStore, check_new_run_directory
 
     config = requested_config(args)
     directory = args.run if args.run is not None else default_run_directory(config)
@@ -145,7 +145,7 @@ def _config_source(args: argparse.Namespace) -> str:
 
 def resumed_config(store: Any, args: argparse.Namespace) -> EvolveConfig:
     """The stored config with the runtime overrides; ConfigError if the experiment changed."""
-    from ecosystem.runs.config import (
+    from ecosystem.experiment.config import (
         RUNTIME_SECTIONS,
         ConfigError,
         identity_differences,
@@ -204,8 +204,8 @@ def _executor(config: EvolveConfig) -> AbstractContextManager[Any]:
 def _record(store: Any, config: EvolveConfig) -> Path | None:
     if not config.recording.rrd:
         return None
+    from ecosystem.experiment.store import RRD_NAME
     from ecosystem.runs.run_recording import write_run_recording
-    from ecosystem.runs.store import RRD_NAME
 
     return write_run_recording(store, config, store.directory / RRD_NAME)
 
@@ -240,8 +240,8 @@ class RunProgressBar(StderrProgress):
 
 
 def run_replay(args: argparse.Namespace) -> int:
+    from ecosystem.experiment.store import open_run
     from ecosystem.runs.run_recording import replay_individual
-    from ecosystem.runs.store import open_run
 
     with open_run(args.run) as store:
         row = store.individual(args.individual)
@@ -261,8 +261,8 @@ def run_replay(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
+    from ecosystem.experiment.store import open_run
     from ecosystem.runs.report import plot_fitness, print_table, run_summary
-    from ecosystem.runs.store import open_run
 
     with open_run(args.run) as store:
         summary = run_summary(store)

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ecosystem.cli.bodies import resolve_body
-from ecosystem.cli.main import UserError
+from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_parameter_vector
 from ecosystem.cli.progress import StderrProgress
 

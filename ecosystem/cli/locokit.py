@@ -23,7 +23,7 @@ import argparse
 import json
 from typing import Any
 
-from ecosystem.cli.main import UserError
+from ecosystem.cli.errors import UserError
 
 EXPERIMENTS = ("learn", "failure", "legs", "leg-extremes")
 
@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     from bodies.locokit import quadruped_plan
-    from ecosystem.life import locokit_experiments as lk
+    from ecosystem.studies import locokit as lk
 
     if args.experiment == "leg-extremes":
         settings = lk.LegSpsaSettings(iterations=args.leg_iterations or 100)

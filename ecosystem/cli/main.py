@@ -2,8 +2,9 @@
 
 Each command module under ``ecosystem.cli`` exposes ``add_arguments(parser)`` and
 ``run(args) -> int``. Errors that are the user's (a bad file, key, name or value) are raised as
-:class:`UserError` or one of the library error types in :data:`USER_ERRORS`; ``main`` prints them
-as one line on stderr and exits with code 2, never with a traceback.
+:class:`UserError` or one of the library error types, all of which derive from
+:class:`genome.errors.TolError`; ``main`` prints them as one line on stderr and exits with code 2,
+never with a traceback. Any other exception is a bug and keeps its traceback.
 """
 
 from __future__ import annotations
@@ -13,10 +14,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-
-class UserError(Exception):
-    """A problem with the user's input; printed as one line, exit code 2."""
-
+from genome.errors import TolError
 
 # command name -> (module under ecosystem.cli, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -30,30 +28,6 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "report": ("evolve", "summarize a run: table, plots, JSON"),
     "locokit": ("locokit", "LocoKit quadruped experiments (paper 000)"),
 }
-
-
-def user_error_types() -> tuple[type[BaseException], ...]:
-    """The library error types that mean 'bad input' (imported lazily, where they exist)."""
-    found: list[type[BaseException]] = [UserError]
-    for module_name, attr in (
-        # under `python -m ecosystem.cli.main` this file runs as __main__: also catch the
-        # UserError class that command modules import from ecosystem.cli.main
-        ("ecosystem.cli.main", "UserError"),
-        ("genome.errors", "GenomeError"),
-        ("bodies.errors", "BodyError"),
-        ("brains.base", "BrainError"),
-        ("learners.base", "LearnerError"),
-        ("ecosystem.runs.config", "ConfigError"),
-        ("ecosystem.runs.store", "StoreError"),
-        ("ecosystem.runs.executors", "ExecutorError"),
-        ("ecosystem.sim.errors", "SimError"),
-    ):
-        try:
-            module = importlib.import_module(module_name)
-        except ImportError:
-            continue
-        found.append(getattr(module, attr))
-    return tuple(found)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -84,7 +58,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"command {args.command!r} is not available in this build")
     try:
         code: int = module.run(args)
-    except user_error_types() as error:
+    except TolError as error:
         print(f"tol {args.command}: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.cli.main import UserError
+from ecosystem.cli.errors import UserError
 
 
 def read_json(path: Path, option: str) -> Any:

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.cli.main import UserError
+from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_json, read_parameter_vector
 
 BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat"

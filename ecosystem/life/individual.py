@@ -3,7 +3,7 @@
 An individual is *conceived* in the run's main process (:class:`Conception`: its id, its place in
 the run, its parents and its genotype as JSON) and *lives* in a worker (:func:`live`): its body
 genome develops into a body plan, its brain genome is expressed as a brain, it learns in infancy
-(unless the run is darwinian) and the result comes back as a :class:`~ecosystem.runs.store.
+(unless the run is darwinian) and the result comes back as a :class:`~ecosystem.experiment.store.
 IndividualRow`, which the main process commits.
 
 **Randomness.** Every random draw of an individual comes from its own stream,
@@ -31,14 +31,15 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.runs.config import (
+from ecosystem.experiment.config import (
     BrainConfig,
     EpisodeConfig,
     InfancyConfig,
     Inheritance,
     is_cppn_brain_name,
 )
-from ecosystem.runs.store import IndividualRow
+from ecosystem.experiment.store import IndividualRow
+from genome.errors import TolError
 from genome.vector import VectorGenome, vector_from_dict, vector_to_dict
 
 
@@ -146,7 +147,7 @@ class Embodiment:
         return self.born
 
 
-class EmbodimentError(ValueError):
+class EmbodimentError(TolError):
     """An individual could not be embodied; the message starts with the stage that failed
     (``develop:`` or ``brain:``)."""
 
@@ -159,12 +160,12 @@ def embody(body_json: str, brain_json: str, brain: BrainConfig) -> Embodiment:
 
     try:
         plan = develop(body_from_json(body_json, source="body genome"))
-    except ValueError as error:  # GenomeError, BodyError
+    except TolError as error:  # GenomeError, BodyError
         raise EmbodimentError(f"develop: {error}") from error
     try:
         spec = make_brain(brain.name, plan, **brain.options)
         born = brain_from_json(brain_json)
-    except ValueError as error:  # BrainError, GenomeError
+    except TolError as error:  # BrainError, GenomeError
         raise EmbodimentError(f"brain: {error}") from error
     return Embodiment(plan=plan, brain=spec, born=born)
 
@@ -186,7 +187,7 @@ def live(
         if settings.inheritance == "darwinian" or _parameter_count(body) == 0:
             return _evaluated_as_born(conception, body, settings, descriptors, started)
         return _learned(conception, body, settings, descriptors, started, executor)
-    except ValueError as error:  # SimError, BrainError, LearnerError: this body's life failed
+    except TolError as error:  # SimError, BrainError, LearnerError: this body's life failed
         return _failed(conception, f"life: {type(error).__name__}: {error}", started, descriptors)
 
 
@@ -249,7 +250,7 @@ def _learned(
     initial = body.born_parameters()
     try:
         learner = make_infancy_learner(body, initial, settings, conception)
-    except ValueError as error:
+    except TolError as error:
         return _failed(conception, f"learner: {error}", started, descriptors)
     result = learn(
         body.plan,

@@ -32,8 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.runs.config import INHERITANCE_MODES, ConfigError, Inheritance
-from ecosystem.runs.store import IndividualRow
+from ecosystem.experiment.config import INHERITANCE_MODES, ConfigError, Inheritance
+from ecosystem.experiment.store import IndividualRow
 from genome.vector import VectorGenome
 
 

@@ -42,9 +42,9 @@ from typing import Protocol
 
 import numpy as np
 
+from ecosystem.experiment.config import EvolveConfig
+from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
-from ecosystem.runs.config import EvolveConfig
-from ecosystem.runs.store import GenerationRow, IndividualRow, RunStore, StoreError
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""

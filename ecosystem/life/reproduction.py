@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from ecosystem.experiment.config import EvolveConfig
+from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import (
     Conception,
     Stream,
@@ -40,8 +42,7 @@ from ecosystem.life.individual import (
     rng_for,
 )
 from ecosystem.life.inheritance import express_on, inherited_brain_json
-from ecosystem.runs.config import EvolveConfig
-from ecosystem.runs.store import IndividualRow
+from genome.errors import TolError
 from genome.vector import VectorGenome, crossover_vector, mutate_vector
 
 RANDOM_BODY_ATTEMPTS = 100
@@ -164,7 +165,7 @@ class Breeder:
         try:
             plan = develop(body)
             return make_brain(self.config.brain.name, plan, **self.config.brain.options)
-        except ValueError:  # the body's life will fail with the reason; nothing to map onto
+        except TolError:  # the body's life will fail with the reason; nothing to map onto
             return None
 
     # ------------------------------------------------------------------ brains

@@ -39,13 +39,15 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from genome.errors import TolError
+
 ExecutorKind = Literal["local", "dask"]
 EXECUTOR_KINDS: tuple[str, ...] = ("local", "dask")
 DEFAULT_RETRIES = 3
 """How many times a task is resubmitted after its worker died, before its future fails."""
 
 
-class ExecutorError(ValueError):
+class ExecutorError(TolError):
     """Bad executor request: unknown kind, non-positive worker count, scheduler without Dask..."""
 
 

@@ -1,7 +1,7 @@
 """Run reports: a JSON-able summary, a Rich table, and fitness-over-generations plots (PNG).
 
-Everything is read from the run's database (:mod:`ecosystem.runs.store`); a report of a run that
-is still going (or was killed) shows what is committed so far.
+Everything is read from the run's database (:mod:`ecosystem.experiment.store`); a report of a
+run that is still going (or was killed) shows what is committed so far.
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-from ecosystem.runs.config import experiment_identity, parse_config
-from ecosystem.runs.store import GenerationRow, IndividualRow, RunStore
+from ecosystem.experiment.config import experiment_identity, parse_config
+from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore
 
 
 def run_summary(store: RunStore) -> dict[str, Any]:

@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.runs.config import EvolveConfig, config_to_toml, parse_config
-from ecosystem.runs.store import GenerationRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.config import EvolveConfig, config_to_toml, parse_config
+from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 
 NODE_SPACING = 100.0
 """Graph-view distance between lineage nodes (generations down, slots across)."""

@@ -2,6 +2,6 @@
 
 ``pybullet_quiet`` (banner-free import), ``world`` (World, WorldSettings), ``build`` (BodyPlan ->
 multibody), ``episode`` (EpisodeSettings, Simulation, run_episode, Outcome), ``fitness`` (speed,
-validity), ``kinematics`` (numpy forward kinematics for recordings), ``toy_plans`` (hand-made
-plans for tests and benchmarks). Import the submodules directly.
+validity), ``kinematics`` (numpy forward kinematics for recordings). Import the submodules
+directly.
 """

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from genome.errors import TolError
 
-class SimError(ValueError):
+
+class SimError(TolError):
     """Bad simulation input: settings out of range, or a body plan the simulator cannot build."""
 
 

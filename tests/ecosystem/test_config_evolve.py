@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.runs.config import (
+from ecosystem.experiment.config import (
     ConfigError,
     EvolveConfig,
     config_to_toml,
@@ -118,14 +118,14 @@ def test_identity_ignores_execution_and_recording() -> None:
 )
 def test_components_and_options_are_checked_by_name(overrides: dict[str, object],
                                                      fragment: str) -> None:
-    from ecosystem.runs.config import check_components
+    from ecosystem.experiment.config import check_components
 
     with pytest.raises(ConfigError, match=fragment):
         check_components(with_overrides(EvolveConfig(), overrides), "x.toml")
 
 
 def test_shipped_experiments_have_known_components() -> None:
-    from ecosystem.runs.config import check_components
+    from ecosystem.experiment.config import check_components
 
     for name in EVOLVE_EXPERIMENTS:
         path = ROOT / "experiments" / name

@@ -16,7 +16,7 @@ from typing import Any
 import pytest
 
 from ecosystem.cli.main import main
-from ecosystem.runs.store import RunStore
+from ecosystem.experiment.store import RunStore
 
 ROOT = Path(__file__).resolve().parents[2]
 

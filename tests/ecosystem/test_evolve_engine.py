@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
+from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
+from ecosystem.experiment.store import IndividualRow, RunStore, StoreError
 from ecosystem.life.population import dies, diversity, evolve, survivors, total_births
-from ecosystem.runs.config import EvolveConfig, PopulationConfig, config_to_toml
-from ecosystem.runs.store import IndividualRow, RunStore, StoreError
-from tests.ecosystem.test_evolve_fakes import FakeConceiver, fake_live, fake_signature
+from tests.ecosystem.evolve_fakes import FakeConceiver, fake_live, fake_signature
 
 
 def small_config(scheme: str = "plus", inheritance: str = "lamarckian") -> EvolveConfig:

@@ -7,9 +7,9 @@ import dataclasses
 import numpy as np
 import pytest
 
+from ecosystem.experiment.config import ConfigError
+from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.inheritance import check_mode, express_on, inherited_brain_json
-from ecosystem.runs.config import ConfigError
-from ecosystem.runs.store import IndividualRow
 from genome.vector import VectorGenome
 
 
@@ -63,7 +63,7 @@ def test_modes_pass_on_born_or_learned_genomes() -> None:
 
 
 def evolve_config(brain: str, learner: str, mode: str):  # type: ignore[no-untyped-def]
-    from ecosystem.runs.config import EvolveConfig, with_overrides
+    from ecosystem.experiment.config import EvolveConfig, with_overrides
 
     return with_overrides(EvolveConfig(), {
         "experiment.inheritance": mode, "brain.name": brain, "infancy.learner": learner,

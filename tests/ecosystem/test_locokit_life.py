@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 from bodies.locokit import quadruped_plan
 from bodies.plan import BodyPlan
 from ecosystem.cli.main import main
-from ecosystem.life.locokit_experiments import (
+from ecosystem.studies.locokit import (
     DIAGONAL_TROT,
     HIND_LEG_JOINTS,
     ZERO_GAIT,

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from bodies.plan import Shape
-from ecosystem.sim import toy_plans
 from ecosystem.sim.build import build_body, lowest_point_z, shape_lowest_z
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.world import World
+from tests.ecosystem import toy_plans
 
 
 def lowest_aabb_z(world: World, body_id: int, n_links: int) -> float:

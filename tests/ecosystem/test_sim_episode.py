@@ -13,11 +13,11 @@ import pytest
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from brains.base import Sensors
-from ecosystem.sim import toy_plans
 from ecosystem.sim.episode import EpisodeSettings, Outcome, Simulation, run_episode
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.kinematics import link_motions
 from ecosystem.sim.world import World
+from tests.ecosystem import toy_plans
 
 
 class Wave:

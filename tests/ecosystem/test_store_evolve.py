@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.runs.store import GenerationRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 
 
 def row(individual_id: int, generation: int = 0, slot: int | None = None) -> IndividualRow:
@@ -131,7 +131,7 @@ def test_a_create_killed_before_the_rename_leaves_no_run(tmp_path: Path) -> None
 
 WRITER = """
 import itertools, sys
-from ecosystem.runs.store import RunStore
+from ecosystem.experiment.store import RunStore
 sys.path.insert(0, sys.argv[2])
 from test_store_evolve import row
 directory = sys.argv[1]

@@ -31,13 +31,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from genome.errors import TolError
+
 SCHEMA_VERSION = 1
 DB_NAME = "run.sqlite"
 CONFIG_NAME = "config.toml"
 RRD_NAME = "run.rrd"
 
 
-class StoreError(ValueError):
+class StoreError(TolError):
     """A run directory or database problem the user can act on (names the path)."""
 
 

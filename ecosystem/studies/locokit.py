@@ -49,7 +49,7 @@ from bodies.locokit import (
 from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.hopf import HopfController, HopfSpec
-from ecosystem.runs.config import ConfigError
+from ecosystem.experiment.config import ConfigError
 from ecosystem.sim.episode import EpisodeSettings, Outcome, Simulation
 from learners import make_learner
 from learners.spsa import SpsaLearner

@@ -1,6 +1,6 @@
 """Small fakes for the population engine: genomes are JSON lists of floats, fitness is analytic.
 
-Importable by name (``tests.ecosystem.test_evolve_fakes``), so process pools can run
+Importable by name (``tests.ecosystem.evolve_fakes``), so process pools can run
 :func:`fake_live`.
 """
 
@@ -14,11 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ecosystem.experiment.config import EvolveConfig
+from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import Conception, LifeSettings, Stream, rng_for
 from ecosystem.life.inheritance import inherited_brain_json
 from ecosystem.life.reproduction import select_parents
-from ecosystem.runs.config import EvolveConfig
-from ecosystem.runs.store import IndividualRow
 
 TARGET = 0.7
 

@@ -31,6 +31,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
+from genome.errors import TolError
+
 Inheritance = Literal["darwinian", "baldwinian", "lamarckian"]
 INHERITANCE_MODES: tuple[str, ...] = get_args(Inheritance)
 Scheme = Literal["plus", "comma", "steady-state"]
@@ -40,7 +42,7 @@ ExecutorKind = Literal["local", "dask"]
 OptionValue = bool | int | float | str | list[Any]
 
 
-class ConfigError(ValueError):
+class ConfigError(TolError):
     """A bad experiment file or override; the message names the file and the key."""
 
 
@@ -362,7 +364,7 @@ def _check_options(config: EvolveConfig, source: str) -> None:
 
     try:
         brain: Any = make_brain(config.brain.name, reference_plan("gecko"), **config.brain.options)
-    except (ValueError, TypeError) as error:
+    except (TolError, TypeError) as error:
         raise ConfigError(f"{source}: key 'brain.options': {error}") from None
     rng = np.random.default_rng(0)
     try:
@@ -372,7 +374,7 @@ def _check_options(config: EvolveConfig, source: str) -> None:
             x0 = brain.initial_parameters()
             make_learner(config.infancy.learner, x0=x0, bounds=brain.bounds(), rng=rng,
                          **config.infancy.options)
-    except (ValueError, TypeError) as error:
+    except (TolError, TypeError) as error:
         raise ConfigError(f"{source}: key 'infancy.options': {error}") from None
 
 
