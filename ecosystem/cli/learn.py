@@ -201,7 +201,7 @@ def _record(path: Path, plan: Any, brain: Any, result: Any, episode: Any) -> Non
     from ecosystem.life.evaluation import make_controller
     from ecosystem.life.infancy import parameters_to_json
     from ecosystem.runs.recorder import RerunRecorder
-    from ecosystem.sim.episode import run_episode
+    from ecosystem.sim.episode import recording_settings, run_episode
 
     curve = np.asarray(result.curve, dtype=float)
     with RerunRecorder(path, prefix="best") as recorder:
@@ -209,7 +209,7 @@ def _record(path: Path, plan: Any, brain: Any, result: Any, episode: Any) -> Non
         recorder.log_series("learning/best_so_far", np.maximum.accumulate(curve), name="best")
         recorder.log_text("learning/summary", _summary_markdown(result))
         controller = make_controller(brain, result.best_parameters)
-        run_episode(plan, controller, episode, recorder=recorder)
+        run_episode(plan, controller, recording_settings(episode), recorder=recorder)
         recorder.log_text(
             "best/parameters",
             json.dumps(parameters_to_json(result.best_parameters)),

@@ -72,12 +72,12 @@ def run(args: argparse.Namespace) -> int:
 
 def _simulate(args: argparse.Namespace, plan: Any, controller: Any, brain_genome: Any) -> Any:
     """Run the episode (recording it when ``--rrd`` is given); the Outcome."""
-    from ecosystem.sim.episode import EpisodeSettings, run_episode
+    from ecosystem.sim.episode import EpisodeSettings, recording_settings, run_episode
 
     settings = EpisodeSettings(seconds=args.seconds)
     if args.rrd is None:
         return run_episode(plan, controller, settings)
-    from ecosystem.runs.recorder import RerunRecorder, recording_settings
+    from ecosystem.runs.recorder import RerunRecorder
 
     genome = {
         "body": body_genome_data(args.body), "brain": args.brain, "brain_genome": brain_genome,

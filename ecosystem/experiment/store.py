@@ -21,10 +21,13 @@ and nothing half-written.
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import json
 import os
 import sqlite3
 import time
+import typing
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -90,51 +93,71 @@ class GenerationRow:
     finished_at: float
 
 
-_SCHEMA = """
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS individuals (
-    id INTEGER PRIMARY KEY,
-    generation INTEGER NOT NULL,
-    slot INTEGER NOT NULL,
-    parents TEXT NOT NULL,
-    born_at REAL NOT NULL,
-    finished_at REAL NOT NULL,
-    body_genome TEXT NOT NULL,
-    brain_genome TEXT NOT NULL,
-    learned_brain TEXT NOT NULL,
-    fitness REAL NOT NULL,
-    initial_fitness REAL NOT NULL,
-    evaluations INTEGER NOT NULL,
-    curve TEXT NOT NULL,
-    reason TEXT NOT NULL,
-    wall_s REAL NOT NULL,
-    descriptors TEXT NOT NULL,
-    terms TEXT NOT NULL,
-    UNIQUE (generation, slot)
-);
-CREATE TABLE IF NOT EXISTS generations (
-    generation INTEGER PRIMARY KEY,
-    births INTEGER NOT NULL,
-    evaluations INTEGER NOT NULL,
-    best REAL NOT NULL,
-    mean REAL NOT NULL,
-    median REAL NOT NULL,
-    diversity REAL NOT NULL,
-    best_id INTEGER NOT NULL,
-    population TEXT NOT NULL,
-    finished_at REAL NOT NULL
-);
-"""
+_SQL_TYPES: dict[type, str] = {int: "INTEGER", float: "REAL", str: "TEXT"}
+"""Column type of a scalar field; tuples and dicts are stored as JSON text."""
 
-_INDIVIDUAL_COLUMNS = (
-    "id", "generation", "slot", "parents", "born_at", "finished_at", "body_genome",
-    "brain_genome", "learned_brain", "fitness", "initial_fitness", "evaluations", "curve",
-    "reason", "wall_s", "descriptors", "terms",
-)
-_GENERATION_COLUMNS = (
-    "generation", "births", "evaluations", "best", "mean", "median", "diversity", "best_id",
-    "population", "finished_at",
-)
+
+Row = typing.TypeVar("Row")
+
+
+@dataclass(frozen=True)
+class _Table(typing.Generic[Row]):
+    """A table whose columns are the fields of a row dataclass, in field order (the first one is
+    the primary key): the schema, the column names and the row <-> values codec, derived once."""
+
+    name: str
+    row_type: type[Row]
+    constraints: tuple[str, ...] = ()
+
+    @functools.cached_property
+    def kinds(self) -> dict[str, Any]:
+        """Field name -> its type (``int``, ``float``, ``str``, ``tuple[...]``, ``dict[...]``)."""
+        return typing.get_type_hints(self.row_type)
+
+    @functools.cached_property
+    def columns(self) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(typing.cast(Any, self.row_type)))
+
+    def schema(self) -> str:
+        """``CREATE TABLE IF NOT EXISTS`` for this table."""
+        kinds = self.kinds
+        lines = [f"{name} {_SQL_TYPES.get(kinds[name], 'TEXT')} NOT NULL" for name in self.columns]
+        lines[0] = lines[0].replace("NOT NULL", "PRIMARY KEY")
+        body = ",\n    ".join([*lines, *self.constraints])
+        return f"CREATE TABLE IF NOT EXISTS {self.name} (\n    {body}\n);"
+
+    def values(self, row: Row) -> tuple[Any, ...]:
+        kinds = self.kinds
+        return tuple(_encode(kinds[name], getattr(row, name)) for name in self.columns)
+
+    def row(self, values: Sequence[Any]) -> Row:
+        kinds = self.kinds
+        return self.row_type(**{name: _decode(kinds[name], value)
+                                for name, value in zip(self.columns, values, strict=True)})
+
+
+def _encode(kind: Any, value: Any) -> Any:
+    if kind in _SQL_TYPES:
+        return value
+    return json.dumps(list(value) if typing.get_origin(kind) is tuple else value)
+
+
+def _decode(kind: Any, value: Any) -> Any:
+    if kind in _SQL_TYPES:
+        return kind(value)
+    data, args = json.loads(value), typing.get_args(kind)
+    if typing.get_origin(kind) is tuple:
+        return tuple(args[0](item) for item in data)
+    return {args[0](key): args[1](item) for key, item in data.items()}
+
+
+_INDIVIDUALS = _Table("individuals", IndividualRow, ("UNIQUE (generation, slot)",))
+_GENERATIONS = _Table("generations", GenerationRow)
+_SCHEMA = "\n".join([
+    "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);",
+    _INDIVIDUALS.schema(),
+    _GENERATIONS.schema(),
+])
 
 
 class RunStore:
@@ -232,20 +255,19 @@ class RunStore:
     def add_individual(self, row: IndividualRow) -> None:
         """Insert and commit one finished individual; StoreError if its id or slot exists."""
         self._insert(
-            "individuals", _INDIVIDUAL_COLUMNS, _individual_values(row),
+            _INDIVIDUALS, row,
             f"individual {row.id} (generation {row.generation}, slot {row.slot})",
         )
 
-    def _insert(
-        self, table: str, columns: Sequence[str], values: Sequence[Any], what: str
-    ) -> None:
+    def _insert(self, table: _Table[Row], row: Row, what: str) -> None:
         """One row in its own committed transaction; StoreError naming ``what`` if it exists."""
-        placeholders = ", ".join("?" for _ in columns)
+        placeholders = ", ".join("?" for _ in table.columns)
         try:
             with self._db:
                 self._db.execute(
-                    f"INSERT INTO {table} ({', '.join(columns)}) VALUES ({placeholders})",
-                    values,
+                    f"INSERT INTO {table.name} ({', '.join(table.columns)}) "
+                    f"VALUES ({placeholders})",
+                    table.values(row),
                 )
         except sqlite3.IntegrityError as error:
             raise StoreError(
@@ -255,19 +277,19 @@ class RunStore:
     def individuals(self) -> list[IndividualRow]:
         """All stored individuals, by id."""
         cursor = self._db.execute(
-            f"SELECT {', '.join(_INDIVIDUAL_COLUMNS)} FROM individuals ORDER BY id"
+            f"SELECT {', '.join(_INDIVIDUALS.columns)} FROM individuals ORDER BY id"
         )
-        return [_individual_from_values(values) for values in cursor]
+        return [_INDIVIDUALS.row(values) for values in cursor]
 
     def individual(self, individual_id: int) -> IndividualRow:
         cursor = self._db.execute(
-            f"SELECT {', '.join(_INDIVIDUAL_COLUMNS)} FROM individuals WHERE id = ?",
+            f"SELECT {', '.join(_INDIVIDUALS.columns)} FROM individuals WHERE id = ?",
             (individual_id,),
         )
         values = cursor.fetchone()
         if values is None:
             raise StoreError(f"{self.directory}: no individual with id {individual_id}")
-        return _individual_from_values(values)
+        return _INDIVIDUALS.row(values)
 
     def stored_ids(self) -> set[int]:
         return {int(r[0]) for r in self._db.execute("SELECT id FROM individuals")}
@@ -276,25 +298,13 @@ class RunStore:
 
     def add_generation(self, row: GenerationRow) -> None:
         """Insert and commit the statistics of one generation; StoreError if they exist."""
-        values = (
-            row.generation, row.births, row.evaluations, row.best, row.mean, row.median,
-            row.diversity, row.best_id, json.dumps(list(row.population)), row.finished_at,
-        )
-        self._insert("generations", _GENERATION_COLUMNS, values, f"generation {row.generation}")
+        self._insert(_GENERATIONS, row, f"generation {row.generation}")
 
     def generations(self) -> list[GenerationRow]:
         cursor = self._db.execute(
-            f"SELECT {', '.join(_GENERATION_COLUMNS)} FROM generations ORDER BY generation"
+            f"SELECT {', '.join(_GENERATIONS.columns)} FROM generations ORDER BY generation"
         )
-        return [
-            GenerationRow(
-                generation=int(g), births=int(b), evaluations=int(e), best=float(best),
-                mean=float(mean), median=float(median), diversity=float(d),
-                best_id=int(best_id), population=tuple(json.loads(pop)),
-                finished_at=float(at),
-            )
-            for g, b, e, best, mean, median, d, best_id, pop, at in cursor
-        ]
+        return [_GENERATIONS.row(values) for values in cursor]
 
 
 def check_new_run_directory(directory: Path) -> None:
@@ -310,10 +320,6 @@ def check_new_run_directory(directory: Path) -> None:
         not p.name.startswith(f".{DB_NAME}.new") for p in directory.iterdir()
     ):
         raise StoreError(f"{directory}: not empty and not a run directory; choose another --run")
-
-
-def is_run_directory(directory: str | Path) -> bool:
-    return (Path(directory) / DB_NAME).is_file()
 
 
 def check_run_database(path: Path) -> None:
@@ -368,38 +374,6 @@ def _connect(path: Path, *, create: bool = True) -> sqlite3.Connection:
     return connection
 
 
-def _individual_values(row: IndividualRow) -> tuple[Any, ...]:
-    return (
-        row.id, row.generation, row.slot, json.dumps(list(row.parents)), row.born_at,
-        row.finished_at, row.body_genome, row.brain_genome, row.learned_brain, row.fitness,
-        row.initial_fitness, row.evaluations, json.dumps(list(row.curve)), row.reason,
-        row.wall_s, json.dumps(row.descriptors), json.dumps(row.terms),
-    )
-
-
-def _individual_from_values(values: Sequence[Any]) -> IndividualRow:
-    record = dict(zip(_INDIVIDUAL_COLUMNS, values, strict=True))
-    return IndividualRow(
-        id=int(record["id"]),
-        generation=int(record["generation"]),
-        slot=int(record["slot"]),
-        parents=tuple(int(p) for p in json.loads(record["parents"])),
-        born_at=float(record["born_at"]),
-        finished_at=float(record["finished_at"]),
-        body_genome=str(record["body_genome"]),
-        brain_genome=str(record["brain_genome"]),
-        learned_brain=str(record["learned_brain"]),
-        fitness=float(record["fitness"]),
-        initial_fitness=float(record["initial_fitness"]),
-        evaluations=int(record["evaluations"]),
-        curve=tuple(float(v) for v in json.loads(record["curve"])),
-        reason=str(record["reason"]),
-        wall_s=float(record["wall_s"]),
-        descriptors={k: float(v) for k, v in json.loads(record["descriptors"]).items()},
-        terms={k: float(v) for k, v in json.loads(record["terms"]).items()},
-    )
-
-
 @contextmanager
 def open_run(directory: str | Path) -> Iterator[RunStore]:
     """``with open_run(path) as store:`` for read-only uses (report, replay)."""
@@ -421,6 +395,5 @@ __all__ = [
     "StoreError",
     "check_new_run_directory",
     "check_run_database",
-    "is_run_directory",
     "open_run",
 ]

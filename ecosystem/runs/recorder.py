@@ -1,10 +1,10 @@
 """Recording to Rerun (``.rrd`` files): episodes, scalar series and text.
 
-Recording is a hook: brains and bodies never call Rerun. The simulator takes an
-:class:`EpisodeRecorder` (``run_episode(..., recorder=...)``) and, only when one is given, samples
-every link's pose and hands the whole episode over at the end. :class:`RerunRecorder` writes it
+Recording is a hook: brains and bodies never call Rerun. :class:`RerunRecorder` implements the
+simulator's :class:`ecosystem.sim.recording.EpisodeRecorder` and writes the episode it is handed
 to a file through its own ``rr.RecordingStream`` (no global recording), in columns
-(``send_columns``: one call per entity for a whole episode).
+(``send_columns``: one call per entity for a whole episode). Recorded episodes are sampled at
+:data:`ecosystem.sim.recording.RECORDING_SAMPLE_HZ` (``ecosystem.sim.episode.recording_settings``).
 
 Layout of one episode under an entity prefix ``P`` (default ``"episode"``), on the ``sim_time``
 timeline (seconds since the start of the episode, after settling):
@@ -17,19 +17,18 @@ timeline (seconds since the start of the episode, after settling):
 * ``P/fitness``: the fitness, reason and terms as a text document, and ``P/fitness/<term>`` as
   scalars at the end of the episode; ``P/genome``: the genome text, when given.
 
-Other rooms use the small general API too: :meth:`RerunRecorder.log_series` (learning curves,
+Learning (``tol learn``), run recordings (:mod:`ecosystem.runs.run_recording`) and the studies
+use the small general API too: :meth:`RerunRecorder.log_series` (learning curves,
 population statistics per generation), :meth:`RerunRecorder.log_text`.
 """
 
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Sequence
-from dataclasses import replace
 from pathlib import Path
 from types import TracebackType
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import rerun as rr
@@ -38,24 +37,11 @@ from bodies.plan import BodyPlan, Shape
 from ecosystem.sim.kinematics import link_motions as forward_link_motions
 
 if TYPE_CHECKING:
-    from ecosystem.sim.episode import EpisodeSettings, Outcome
+    from ecosystem.sim.outcome import Outcome
 
 APPLICATION_ID = "triangle_of_life"
 SIM_TIME = "sim_time"
 GROUND_HALF_SIZE_M = 2.0
-
-
-@runtime_checkable
-class EpisodeRecorder(Protocol):
-    """What the simulator calls at the end of an episode when a recorder is given.
-
-    ``link_motions`` (n, L, 7): for every sample and link, the translation and quaternion
-    (x, y, z, w) that carry the link from the plan's development pose to where it is.
-    """
-
-    def record_episode(
-        self, plan: BodyPlan, outcome: Outcome, *, link_motions: np.ndarray | None = None
-    ) -> None: ...
 
 
 def entity_part(name: str) -> str:
@@ -297,19 +283,6 @@ def record_episode(
     return Path(path)
 
 
-RECORDING_SAMPLE_HZ = 30.0
-"""Sampling rate for recorded episodes (Hz): smooth in the viewer, cheap to write."""
-
-
-def recording_settings(settings: EpisodeSettings) -> EpisodeSettings:
-    """``settings`` sampled near :data:`RECORDING_SAMPLE_HZ` (a divisor of the control rate).
-
-    Sampling only reads the state, so the episode itself (and its fitness) is unchanged.
-    """
-    per_sample = max(1, math.ceil(settings.control_hz / RECORDING_SAMPLE_HZ - 1e-9))
-    return replace(settings, sample_hz=settings.control_hz / per_sample)
-
-
 def genome_json_text(data: Any) -> str:
     """Pretty JSON for a genome given as text or as a JSON-able value."""
     if isinstance(data, str):
@@ -323,10 +296,8 @@ def genome_json_text(data: Any) -> str:
 __all__ = [
     "APPLICATION_ID",
     "SIM_TIME",
-    "EpisodeRecorder",
     "RerunRecorder",
     "entity_part",
     "genome_json_text",
     "record_episode",
-    "recording_settings",
 ]

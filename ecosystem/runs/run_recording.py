@@ -12,7 +12,8 @@ run, from the database alone):
 * ``generations/<g>/best/...``: the episode of generation ``g``'s best individual, re-simulated
   with its learned brain (the simulator is deterministic, so it is the episode that earned the
   stored fitness), in the layout of :mod:`ecosystem.runs.recorder` (body, trajectory, joints,
-  fitness, genome); ``generations/<g>/best/learning_curve`` is its infancy curve;
+  fitness, genome) and sampled at :data:`ecosystem.sim.recording.RECORDING_SAMPLE_HZ`;
+  ``generations/<g>/best/learning_curve`` is its infancy curve;
 * ``run/summary``: the config and the table of generations as text.
 
 :func:`replay_individual` re-simulates one stored individual and records it the same way.
@@ -21,45 +22,56 @@ run, from the database alone):
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from bodies.plan import BodyPlan
 from ecosystem.experiment.config import EvolveConfig, config_to_toml, parse_config
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
+from ecosystem.sim.outcome import Outcome
+from ecosystem.sim.recording import EpisodeRecorder
+
+if TYPE_CHECKING:
+    from ecosystem.runs.recorder import RerunRecorder
 
 NODE_SPACING = 100.0
 """Graph-view distance between lineage nodes (generations down, slots across)."""
 
 
 def replay_outcome(
-    row: IndividualRow, config: EvolveConfig, recorder: Any = None
-) -> tuple[Any, Any]:
+    row: IndividualRow, config: EvolveConfig, recorder: EpisodeRecorder | None = None
+) -> tuple[BodyPlan, Outcome]:
     """Re-simulate ``row`` with its learned brain: (body plan, episode Outcome).
 
+    With a ``recorder`` the episode is sampled at the recording rate (same physics, same fitness).
     StoreError if the individual never had a body (its development failed).
     """
     from ecosystem.life.evaluation import make_controller
     from ecosystem.life.individual import EmbodimentError, embody, episode_settings
-    from ecosystem.sim.episode import run_episode
+    from ecosystem.sim.episode import recording_settings, run_episode
 
     try:
         body = embody(row.body_genome, row.learned_brain, config.brain)
     except EmbodimentError as error:
         raise StoreError(f"individual {row.id} cannot be replayed: {error}") from None
     controller = make_controller(body.brain, body.born_parameters())
-    outcome = run_episode(body.plan, controller, episode_settings(config.episode),
-                          recorder=recorder)
+    settings = episode_settings(config.episode)
+    if recorder is not None:
+        settings = recording_settings(settings)
+    outcome = run_episode(body.plan, controller, settings, recorder=recorder)
     return body.plan, outcome
 
 
 class _PrefixedRecorder:
     """Hands the simulator's episode to a RerunRecorder under a fixed entity prefix."""
 
-    def __init__(self, recorder: Any, prefix: str, genome_text: str) -> None:
+    def __init__(self, recorder: RerunRecorder, prefix: str, genome_text: str) -> None:
         self.recorder, self.prefix, self.genome_text = recorder, prefix, genome_text
 
-    def record_episode(self, plan: Any, outcome: Any, *, link_motions: Any = None) -> None:
+    def record_episode(
+        self, plan: BodyPlan, outcome: Outcome, *, link_motions: np.ndarray | None = None
+    ) -> None:
         self.recorder.record_episode(plan, outcome, link_motions=link_motions,
                                      prefix=self.prefix, genome_text=self.genome_text)
 
@@ -121,7 +133,7 @@ def write_run_recording(store: RunStore, config: EvolveConfig, path: str | Path)
     return path
 
 
-def _log_statistics(recorder: Any, generations: list[GenerationRow]) -> None:
+def _log_statistics(recorder: RerunRecorder, generations: list[GenerationRow]) -> None:
     if not generations:
         return
     steps = np.array([g.generation for g in generations], dtype=np.int64)
@@ -131,7 +143,7 @@ def _log_statistics(recorder: Any, generations: list[GenerationRow]) -> None:
                             name=name)
 
 
-def _log_individuals(recorder: Any, rows: list[IndividualRow]) -> None:
+def _log_individuals(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
     import rerun as rr
 
     if not rows:
@@ -144,7 +156,7 @@ def _log_individuals(recorder: Any, rows: list[IndividualRow]) -> None:
     recorder.stream.log("individuals/fitness", rr.SeriesPoints(names="individual"), static=True)
 
 
-def _log_lineage(recorder: Any, rows: list[IndividualRow]) -> None:
+def _log_lineage(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
     import rerun as rr
 
     if not rows:
@@ -165,7 +177,7 @@ def _log_lineage(recorder: Any, rows: list[IndividualRow]) -> None:
 
 
 def _log_best_episode(
-    recorder: Any, config: EvolveConfig, generation: GenerationRow, row: IndividualRow
+    recorder: RerunRecorder, config: EvolveConfig, generation: GenerationRow, row: IndividualRow
 ) -> None:
     prefix = f"generations/{generation.generation}/best"
     try:

@@ -34,21 +34,19 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from types import TracebackType
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan
 from brains.base import Controller, Sensors
-from ecosystem.sim.build import BuiltBody, build_body
+from ecosystem.sim.build import DEFAULT_POSITION_GAIN, BuiltBody, build_body
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.fitness import NAN, OK, check_fitness_name, evaluate, invalid_reason
+from ecosystem.sim.outcome import Outcome
+from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
 from ecosystem.sim.world import World, WorldSettings
-
-if TYPE_CHECKING:
-    from ecosystem.runs.recorder import EpisodeRecorder
-
 
 CHECK_HZ = 10.0
 """Rate (Hz) at which the base's travel and height are checked (joints: every control step)."""
@@ -81,7 +79,7 @@ class EpisodeSettings:
     fitness: str = "speed"
     locked_joints: tuple[int, ...] = ()
     world: WorldSettings = field(default_factory=WorldSettings)
-    position_gain: float = 0.1
+    position_gain: float = DEFAULT_POSITION_GAIN
     flung_speed_m_s: float = 5.0
     flung_height_m: float = 2.0
     exploding_joint_speed_rad_s: float = 100.0
@@ -141,45 +139,14 @@ class EpisodeSettings:
         return round(seconds / self.control_period_s)
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)
-class Outcome:
-    """What happened in one episode (arrays sampled at ``sample_hz``; see the module doc).
+def recording_settings(settings: EpisodeSettings) -> EpisodeSettings:
+    """``settings`` sampled near :data:`~ecosystem.sim.recording.RECORDING_SAMPLE_HZ` (the
+    nearest divisor of the control rate at or below it), for every recorded episode.
 
-    ``fitness`` is 0 unless ``reason == "ok"``. ``terms`` holds at least ``displacement_m``,
-    ``speed_cm_s``, ``dx_m``, ``dy_m`` and ``duration_s``. ``joint_names`` name the columns of
-    the joint arrays (active joints, brain order). ``wall_s`` is wall-clock time (s).
+    Sampling only reads the state, so the episode itself (and its fitness) is unchanged.
     """
-
-    fitness: float
-    terms: dict[str, float]
-    reason: str
-    seconds_simulated: float
-    times_s: np.ndarray
-    base_positions_m: np.ndarray
-    base_orientations_xyzw: np.ndarray
-    joint_angles_rad: np.ndarray
-    joint_targets_rad: np.ndarray
-    wall_s: float
-    joint_names: tuple[str, ...] = ()
-
-    @property
-    def ok(self) -> bool:
-        return self.reason == OK
-
-    def summary(self) -> dict[str, Any]:
-        """JSON-able digest without arrays: fitness, reason, terms, start/end position, timing."""
-        start = self.base_positions_m[0].tolist() if len(self.base_positions_m) else []
-        end = self.base_positions_m[-1].tolist() if len(self.base_positions_m) else []
-        return {
-            "fitness": float(self.fitness),
-            "reason": self.reason,
-            "seconds_simulated": float(self.seconds_simulated),
-            "terms": {name: float(value) for name, value in self.terms.items()},
-            "start_position_m": start,
-            "end_position_m": end,
-            "samples": len(self.times_s),
-            "wall_s": float(self.wall_s),
-        }
+    per_sample = max(1, math.ceil(settings.control_hz / RECORDING_SAMPLE_HZ - 1e-9))
+    return replace(settings, sample_hz=settings.control_hz / per_sample)
 
 
 class _Samples:
@@ -458,4 +425,4 @@ def run_episode(
     return replace(outcome, wall_s=time.perf_counter() - started)
 
 
-__all__ = ["EpisodeSettings", "Outcome", "Simulation", "run_episode"]
+__all__ = ["EpisodeSettings", "Outcome", "Simulation", "recording_settings", "run_episode"]

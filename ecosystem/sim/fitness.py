@@ -24,7 +24,6 @@ OK = "ok"
 NAN = "nan"
 FLUNG = "flung"
 EXPLODING = "exploding"
-REASONS = (OK, NAN, FLUNG, EXPLODING)
 
 
 def speed_terms(base_positions_m: np.ndarray, duration_s: float) -> dict[str, float]:
@@ -106,7 +105,6 @@ __all__ = [
     "FLUNG",
     "NAN",
     "OK",
-    "REASONS",
     "check_fitness_name",
     "evaluate",
     "invalid_reason",

@@ -12,13 +12,9 @@ import pytest
 from rerun.chunk import RrdReader
 
 from bodies.library import reference_plan
-from ecosystem.runs.recorder import (
-    EpisodeRecorder,
-    RerunRecorder,
-    record_episode,
-    recording_settings,
-)
-from ecosystem.sim.episode import EpisodeSettings, Outcome, run_episode
+from ecosystem.runs.recorder import RerunRecorder, record_episode
+from ecosystem.sim.episode import EpisodeSettings, Outcome, recording_settings, run_episode
+from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
 
 
 class Wave:
@@ -86,7 +82,17 @@ def test_record_episode_after_the_fact_uses_kinematics(tmp_path: Path) -> None:
     assert rows[f"/replay/world/body/{plan.links[1].name}"] == len(outcome.times_s)
 
 
-def test_recording_settings_keep_the_physics() -> None:
+def test_recording_settings_sample_at_the_one_recording_rate() -> None:
     settings = recording_settings(EpisodeSettings(seconds=1.0, steps_per_control=8))
-    assert settings.control_hz == pytest.approx(30.0) and settings.sample_hz == pytest.approx(30.0)
-    assert recording_settings(EpisodeSettings()).sample_hz == pytest.approx(30.0)
+    assert settings.control_hz == pytest.approx(30.0)
+    assert settings.sample_hz == pytest.approx(RECORDING_SAMPLE_HZ)
+    assert recording_settings(EpisodeSettings()).sample_hz == pytest.approx(RECORDING_SAMPLE_HZ)
+    assert EpisodeSettings().sample_hz != RECORDING_SAMPLE_HZ  # so the next test compares two
+
+
+def test_recorded_episode_has_the_fitness_of_an_unrecorded_one() -> None:
+    plan = reference_plan("gecko")
+    plain = run_episode(plan, Wave(6), EpisodeSettings(seconds=1.0))
+    recorded = run_episode(plan, Wave(6), recording_settings(EpisodeSettings(seconds=1.0)))
+    assert recorded.fitness == plain.fitness and recorded.terms == plain.terms
+    assert len(recorded.times_s) == 31 and len(plain.times_s) == 11

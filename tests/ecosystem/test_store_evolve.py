@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import signal
 import sqlite3
@@ -41,6 +42,23 @@ def test_round_trip_and_wal(tmp_path: Path) -> None:
     assert (tmp_path / "run" / "config.toml").read_text() == "[experiment]\n"
     mode = sqlite3.connect(tmp_path / "run" / "run.sqlite").execute("PRAGMA journal_mode")
     assert mode.fetchone()[0] == "wal"
+
+
+def test_tables_have_one_column_per_row_field_in_order(tmp_path: Path) -> None:
+    generation = GenerationRow(generation=3, births=4, evaluations=9, best=2.5, mean=1.0,
+                               median=0.5, diversity=0.25, best_id=7, population=(7, 2),
+                               finished_at=4.0)
+    with RunStore.create(tmp_path / "run", config_toml="") as store:
+        store.add_generation(generation)
+        assert store.generations() == [generation]
+    connection = sqlite3.connect(tmp_path / "run" / "run.sqlite")
+    for table, row_type in (("individuals", IndividualRow), ("generations", GenerationRow)):
+        columns = [c[1] for c in connection.execute(f"PRAGMA table_info({table})")]
+        assert columns == [f.name for f in dataclasses.fields(row_type)]
+    types = dict(c[1:3] for c in connection.execute("PRAGMA table_info(individuals)"))
+    assert (types["id"], types["fitness"], types["reason"], types["curve"]) == (
+        "INTEGER", "REAL", "TEXT", "TEXT")
+    connection.close()
 
 
 def test_a_committed_row_is_visible_to_another_connection_at_once(tmp_path: Path) -> None:
