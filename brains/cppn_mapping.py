@@ -32,9 +32,10 @@ import numpy as np
 
 from brains.base import BrainError, Controller, check_parameters
 from brains.cpg import JOINT_PARAMETERS, CpgSpec
+from brains.cppn_network import cppn_network
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
-from genome.cppn import CppnConfig, CppnGenome, cppn_network, random_cppn
+from genome.cppn import CppnConfig, CppnGenome, random_cppn
 
 CPPN_BRAIN_NAMES: tuple[str, ...] = ("cppn-cpg", "cppn-spline", "hyperneat")
 

@@ -12,6 +12,7 @@ from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.base import BrainError, Sensors
 from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain
+from brains.cppn_network import cppn_network
 from genome.body import BodyLimits, random_body
 from genome.cppn import (
     CppnConfig,
@@ -19,7 +20,6 @@ from genome.cppn import (
     CppnGenome,
     CppnNode,
     connection_innovation,
-    cppn_network,
     mutate_cppn,
 )
 

@@ -10,12 +10,12 @@ import neat
 import numpy as np
 import pytest
 
+from brains.cppn_network import cppn_network
 from genome.cppn import (
     DEFAULT_ACTIVATIONS,
     CppnConfig,
     CppnGenome,
     connection_innovation,
-    cppn_network,
     crossover_cppn,
     mutate_cppn,
     random_cppn,
