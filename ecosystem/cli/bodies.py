@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from bodies.errors import BodyError
+from ecosystem.cli.arguments import non_negative_int, positive_int, seed
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -34,9 +35,11 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         parser.add_argument("--urdf", type=Path, default=None, help="also write URDF here")
     elif command == "random-body":
         parser.add_argument("--family", required=True, help="body family (robogen, yamor, ...)")
-        parser.add_argument("--seed", type=int, required=True, help="random seed")
-        parser.add_argument("--max-modules", type=int, default=None, help="module limit (20)")
-        parser.add_argument("--max-depth", type=int, default=None, help="tree depth limit (10)")
+        parser.add_argument("--seed", type=seed, required=True, help="random seed")
+        parser.add_argument("--max-modules", type=positive_int, default=None,
+                            help="module limit (20)")
+        parser.add_argument("--max-depth", type=non_negative_int, default=None,
+                            help="tree depth limit (10)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -22,6 +22,7 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
+from ecosystem.cli.arguments import positive_int, seed
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.experiment.config import INHERITANCE_MODES, EvolveConfig
@@ -32,7 +33,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         _evolve_arguments(parser)
     elif command == "replay":
         parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
-        parser.add_argument("--individual", type=int, required=True, metavar="ID",
+        parser.add_argument("--individual", type=positive_int, required=True, metavar="ID",
                             help="id of the stored individual")
         parser.add_argument("--rrd", type=Path, default=None,
                             help="recording to write (default RUN/individual-ID.rrd)")
@@ -54,8 +55,8 @@ def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--resume", action="store_true", help="continue the run in DIR")
     parser.add_argument("--inheritance", choices=INHERITANCE_MODES, default=None,
                         help="override experiment.inheritance")
-    parser.add_argument("--seed", type=int, default=None, help="override experiment.seed")
-    parser.add_argument("--workers", type=int, default=None,
+    parser.add_argument("--seed", type=seed, default=None, help="override experiment.seed")
+    parser.add_argument("--workers", type=positive_int, default=None,
                         help="override execution.workers (worker processes)")
     parser.add_argument("--executor", choices=("local", "dask"), default=None,
                         help="override execution.executor")

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from ecosystem.cli.arguments import positive_float, positive_int, seed
 from ecosystem.cli.bodies import resolve_body
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_parameter_vector
@@ -41,14 +42,15 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         "--learner", metavar="L", default=DEFAULT_LEARNER, help=f"learner ({DEFAULT_LEARNER})"
     )
     parser.add_argument(
-        "--evaluations", metavar="N", type=int, default=100, help="episode budget (100)"
+        "--evaluations", metavar="N", type=positive_int, default=100, help="episode budget (100)"
     )
     parser.add_argument(
-        "--seconds", metavar="T", type=float, default=30.0, help="episode length in s (30)"
+        "--seconds", metavar="T", type=positive_float, default=30.0, help="episode length in s (30)"
     )
-    parser.add_argument("--seed", metavar="S", type=int, default=0, help="root random seed (0)")
+    parser.add_argument("--seed", metavar="S", type=seed, default=0, help="root random seed (0)")
     parser.add_argument(
-        "--workers", metavar="K", type=int, default=None, help="worker processes (all cores)"
+        "--workers", metavar="K", type=positive_int, default=None,
+        help="worker processes (all cores)",
     )
     parser.add_argument(
         "--executor", metavar="KIND", default="local", help="local (default) or dask"
@@ -77,8 +79,6 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.sim.episode import EpisodeSettings
 
     check_budget(args.evaluations)
-    if not args.seconds > 0:
-        raise UserError(f"--seconds must be > 0, got {args.seconds}")
     plan = resolve_body(args.body)
     brain = make_named_brain(args.brain, plan)
     setup = prepare_infancy(

@@ -1,10 +1,12 @@
-"""The ``tol`` command: one subcommand module per room, imported only when its command runs.
+"""The ``tol`` command: one module under ``ecosystem.cli`` per group of commands (``bodies``,
+``simulate``, ``learn``, ``evolve``, ``locokit``).
 
-Each command module under ``ecosystem.cli`` exposes ``add_arguments(parser)`` and
-``run(args) -> int``. Errors that are the user's (a bad file, key, name or value) are raised as
-:class:`UserError` or one of the library error types, all of which derive from
-:class:`genome.errors.TolError`; ``main`` prints them as one line on stderr and exits with code 2,
-never with a traceback. Any other exception is a bug and keeps its traceback.
+Each command module exposes ``add_arguments(command, parser)`` and ``run(args) -> int``. Errors
+that are the user's exit with code 2 and one line on stderr, never a traceback: a bad argument
+(argparse, with the checked number types of :mod:`ecosystem.cli.arguments`) before any work
+starts, and a bad file, key, name or value found later, raised as :class:`UserError` or one of
+the library error types, all of which derive from :class:`genome.errors.TolError`. Any other
+exception is a bug and keeps its traceback.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from genome.errors import TolError
 
@@ -30,8 +33,15 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr (exit code 2), like ``tol``'s own."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="tol", description="Triangle of Life")
+    parser = OneLineParser(prog="tol", description="Triangle of Life")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         command_parser = sub.add_parser(name, help=help_text, description=help_text)
@@ -51,11 +61,17 @@ def _command_module(module_name: str):  # type: ignore[no-untyped-def]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``tol`` with ``argv`` (default: the command line); the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:  # --help (0) or a bad argument (2, already printed)
+        return int(exit_.code or 0)
     module = _command_module(COMMANDS[args.command][0])
     if module is None:
-        parser.error(f"command {args.command!r} is not available in this build")
+        print(f"tol: error: command {args.command!r} is not available in this build",
+              file=sys.stderr)
+        return 2
     try:
         code: int = module.run(args)
     except TolError as error:

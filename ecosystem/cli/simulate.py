@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ecosystem.cli.arguments import positive_float, seed
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_json, read_parameter_vector
 
@@ -38,8 +38,10 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         "body", metavar="BODY", help="reference body name, body genome JSON file, or - (stdin)"
     )
     parser.add_argument("--brain", default="cpg", help=f"brain: {BRAIN_CHOICES} (default cpg)")
-    parser.add_argument("--seconds", type=float, default=30.0, help="episode length in s (30)")
-    parser.add_argument("--seed", type=int, default=0, help="random seed of the brain (0)")
+    parser.add_argument(
+        "--seconds", type=positive_float, default=30.0, help="episode length in s (30)"
+    )
+    parser.add_argument("--seed", type=seed, default=0, help="random seed of the brain (0)")
     parser.add_argument(
         "--params", type=Path, default=None,
         help="JSON list of brain parameters, or a CPPN genome JSON for cppn brains",
@@ -53,8 +55,6 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.cli.bodies import resolve_body
     from ecosystem.sim.errors import SimError
 
-    if not (math.isfinite(args.seconds) and args.seconds > 0):
-        raise UserError(f"--seconds must be a finite number > 0, got {args.seconds}")
     plan = resolve_body(args.body)
     brain = make_brain(args.brain, plan)
     controller, brain_genome = make_controller(brain, args.params, np.random.default_rng(args.seed))

@@ -78,9 +78,9 @@ def write_json(path: Path, data: object) -> Path:
     ("argv", "message"),
     [
         (["gecko", "--learner", "no-such-learner"], "no-such-learner"),
-        (["gecko", "--evaluations", "0"], "budget must be a whole number >= 1"),
-        (["gecko", "--evaluations", "-5"], "budget must be a whole number >= 1"),
-        (["gecko", "--seconds", "0"], "--seconds must be > 0"),
+        (["gecko", "--evaluations", "0"], "--evaluations: must be an integer >= 1"),
+        (["gecko", "--evaluations", "-5"], "--evaluations: must be an integer >= 1"),
+        (["gecko", "--seconds", "0"], "--seconds: must be a finite number > 0"),
         (["no-such-body"], "unknown body 'no-such-body'"),
         (["gecko", "--brain", "no-such-brain"], "no-such-brain"),
         (["gecko", "--option", "novalue"], "expected KEY=VALUE"),

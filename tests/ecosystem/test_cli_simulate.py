@@ -83,9 +83,9 @@ def test_rrd_output_and_plain_text(capsys: pytest.CaptureFixture[str], tmp_path:
     [
         (("gecko", "--brain", "nope"), "unknown brain 'nope'"),
         (("nobody", "--brain", "cpg"), "unknown body 'nobody'"),
-        (("gecko", "--seconds", "0"), "--seconds must be a finite number > 0, got 0.0"),
-        (("gecko", "--seconds", "-1"), "--seconds must be a finite number > 0, got -1.0"),
-        (("gecko", "--seconds", "inf"), "--seconds must be a finite number > 0, got inf"),
+        (("gecko", "--seconds", "0"), "--seconds: must be a finite number > 0, got 0"),
+        (("gecko", "--seconds", "-1"), "--seconds: must be a finite number > 0, got -1"),
+        (("gecko", "--seconds", "inf"), "--seconds: must be a finite number > 0, got inf"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(
