@@ -231,7 +231,7 @@ def test_darwinian_steady_state_run(tiny_config: Path, tmp_path: Path) -> None:
 @pytest.mark.slow
 def test_default_evolve_with_no_arguments_improves(tmp_path: Path,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
-    """The acceptance run: ``tol evolve`` alone (a few minutes on 2 cores)."""
+    """The default experiment: ``tol evolve`` alone (a few minutes on 2 cores)."""
     monkeypatch.chdir(tmp_path)
     assert main(["evolve"]) == 0
     run_dir = tmp_path / "runs" / "default-1"

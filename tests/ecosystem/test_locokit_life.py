@@ -138,7 +138,7 @@ def test_short_learning_run_beats_the_all_zero_start() -> None:
 
 @pytest.mark.slow
 def test_learned_playback_beats_the_zero_start_in_every_trial() -> None:
-    """The acceptance run of Table 1, shortened to 3 trials of 30 iterations."""
+    """The learning experiment of Table 1 (paper 000), shortened to 3 trials of 30 iterations."""
     result = learning_experiment(PLAN, trials=3, budget=GaitBudget(iterations=30,
                                                                    playback_windows=3))
     assert result["playback_beats_zero_start_in_every_trial"]
