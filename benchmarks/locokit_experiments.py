@@ -16,7 +16,7 @@ from pathlib import Path
 
 from bodies.locokit import quadruped_plan
 from ecosystem.cli.locokit import format_table
-from ecosystem.studies import locokit as lk
+from ecosystem.studies.locokit import experiments as lk
 
 
 def main() -> None:

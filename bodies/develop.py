@@ -16,7 +16,8 @@ splits it: its part 0 stays in the parent's link, its part 1 starts a new link, 
 joint in the root module). Links and joints are numbered in placement order, so the active
 joints come in the stable depth-first, slot order. Each link's mass is the sum of its solids',
 its centre of mass their mass-weighted mean, its inertia the sum of the solids' inertia tensors
-moved to that centre (parallel-axis theorem), diagonalized into principal moments and axes.
+moved to that centre (parallel-axis theorem), diagonalized into principal moments and axes
+(:mod:`bodies.inertia`).
 
 ``PlacedModule.position_m`` / ``orientation_xyzw`` are the module frame's pose: for a child the
 point where it attaches to its parent, for the root the world origin.
@@ -33,17 +34,14 @@ from bodies.catalog import get_catalog
 from bodies.catalog.base import ModuleGeometry, PartShape
 from bodies.geometry import (
     OVERLAP_TOLERANCE_M,
-    box_inertia,
     boxes_overlap,
-    cylinder_inertia,
     frame_from_normal_tangent,
     matrices_to_quats,
     matrix_to_quat,
-    principal_inertias,
     rotation_about_x,
-    sphere_inertia,
     vec3,
 )
+from bodies.inertia import Solids, link_masses, solid_moments
 from bodies.plan import (
     BodyPlan,
     Joint,
@@ -284,7 +282,8 @@ def _compile(family: str, module_type: str, params: tuple[float, ...]) -> _Compi
         rotations=np.array([quat_to_matrix(s.orientation_xyzw) for s in shapes]).reshape(-1, 3, 3),
         halves=np.array([_half_extents(s) for s in shapes]).reshape(-1, 3),
         masses=np.array([s.mass_kg for s in shapes], dtype=float),
-        inertias=np.array([_part_inertia(s) for s in shapes]).reshape(-1, 3),
+        inertias=np.array([solid_moments(s.kind, s.size_m, s.mass_kg) for s in shapes])
+        .reshape(-1, 3),
         parts=np.array([s.part for s in shapes], dtype=np.int64),
         slot_frames={
             slot: (
@@ -303,9 +302,7 @@ def develop(genome: BodyGenome, limits: DevelopLimits = DEFAULT_DEVELOP_LIMITS) 
     Raises GenomeError for a malformed genome, BodyError if the family has no catalog.
     """
     validate_body(genome)
-    catalog = get_catalog(genome.family)
-    if catalog.develop_override is not None:
-        return catalog.develop_override(genome, limits)
+    get_catalog(genome.family)  # BodyError before any work if the family has no catalog
     builder = _Builder(family=get_family(genome.family), limits=limits)
     compiled = _compile(genome.family, genome.root.module_type, genome.root.params)
     rotation, position = np.eye(3), np.zeros(3)
@@ -366,29 +363,13 @@ def _finish(builder: _Builder, family: str) -> BodyPlan:
 def _link_mass_properties(
     boxes: _Boxes, n_links: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(centres of mass (L, 3), masses (L,), principal moments (L, 3), principal axes (L, 4)).
-
-    Each solid's inertia tensor is turned into the world frame (R I R^T) and moved to its link's
-    centre of mass by the parallel-axis theorem, m (|d|^2 E - d d^T); the sums per link are
-    diagonalized.
-    """
+    """(centres of mass (L, 3), masses (L,), principal moments (L, 3), principal axes (L, 4))."""
     n = boxes.count
-    box_links, masses, centers = boxes.links[:n], boxes.masses[:n], boxes.centers[:n]
-    link_mass = np.bincount(box_links, weights=masses, minlength=n_links)
-    weighted = np.stack([np.bincount(box_links, weights=masses * centers[:, k], minlength=n_links)
-                         for k in range(3)], axis=1)
-    com = weighted / link_mass[:, None]
-    offsets = centers - com[box_links]
-    squared = np.einsum("kl,kl->k", offsets, offsets)
-    rotations = boxes.rotations[:n]
-    own = np.einsum("nij,nj,nkj->nik", rotations, boxes.inertias[:n], rotations)
-    per_box = own + masses[:, None, None] * (
-        squared[:, None, None] * np.eye(3) - offsets[:, :, None] * offsets[:, None, :]
-    )
-    tensors = np.zeros((n_links, 3, 3))
-    np.add.at(tensors, box_links, per_box)
-    moments, axes_quats = principal_inertias(tensors)
-    return com, link_mass, moments, axes_quats
+    solids = Solids(links=boxes.links[:n], masses_kg=boxes.masses[:n],
+                    centers_m=boxes.centers[:n], rotations=boxes.rotations[:n],
+                    moments_kg_m2=boxes.inertias[:n])
+    result = link_masses(solids, n_links)
+    return result.coms_m, result.masses_kg, result.moments_kg_m2, result.axes_xyzw
 
 
 def _link_shapes(boxes: _Boxes, n_links: int) -> list[list[Shape]]:
@@ -416,18 +397,6 @@ def _half_extents(part: PartShape) -> np.ndarray:
     probe = Shape(kind=part.kind, size_m=part.size_m, position_m=(0.0, 0.0, 0.0), mass_kg=0.0,
                   module_index=0)
     return shape_half_extents(probe)
-
-
-def _part_inertia(part: PartShape) -> np.ndarray:
-    """Principal moments (3,) of a module solid about its centre, in the solid's own frame."""
-    a, b, _ = part.size_m
-    if part.kind == "box":
-        tensor = box_inertia(np.asarray(part.size_m, dtype=float), part.mass_kg)
-    elif part.kind == "cylinder":
-        tensor = cylinder_inertia(a, b, part.mass_kg)
-    else:
-        tensor = sphere_inertia(a, part.mass_kg)
-    return np.diag(tensor).copy()
 
 
 __all__ = ["DEFAULT_DEVELOP_LIMITS", "DevelopLimits", "develop"]

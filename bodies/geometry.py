@@ -1,4 +1,4 @@
-"""Small geometry helpers for development: rotations, oriented-box overlap, rigid-body inertia.
+"""Small geometry helpers for development: rotations, quaternions, oriented-box overlap.
 
 All arrays are float64 numpy; lengths in metres, masses in kilograms.
 """
@@ -137,47 +137,12 @@ def boxes_overlap(
     return ~np.any(separated, axis=1)
 
 
-def box_inertia(size_m: np.ndarray, mass_kg: float) -> np.ndarray:
-    """Inertia tensor (3,3) of a solid box about its centre, in its own frame."""
-    a, b, c = size_m
-    return mass_kg / 12.0 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
-
-
-def cylinder_inertia(radius_m: float, length_m: float, mass_kg: float) -> np.ndarray:
-    """Inertia tensor of a solid cylinder (axis along local z) about its centre."""
-    side = mass_kg * (3.0 * radius_m**2 + length_m**2) / 12.0
-    return np.diag([side, side, 0.5 * mass_kg * radius_m**2])
-
-
-def sphere_inertia(radius_m: float, mass_kg: float) -> np.ndarray:
-    return np.eye(3) * 0.4 * mass_kg * radius_m**2
-
-
-def principal_inertias(tensors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Principal moments (n, 3) and principal-axis orientations (n, 4; x, y, z, w) of inertia
-    tensors (n, 3, 3). Tensors that are already diagonal keep their axes (identity)."""
-    sym = 0.5 * (tensors + np.transpose(tensors, (0, 2, 1)))
-    moments, axes = np.linalg.eigh(sym)
-    flip = np.linalg.det(axes) < 0.0
-    axes[flip, :, 2] *= -1.0
-    quats = matrices_to_quats(axes)
-    off = np.abs(sym[:, 0, 1]) + np.abs(sym[:, 0, 2]) + np.abs(sym[:, 1, 2])
-    diagonal = off <= 1e-12 * np.trace(sym, axis1=1, axis2=2)
-    moments[diagonal] = np.diagonal(sym, axis1=1, axis2=2)[diagonal]
-    quats[diagonal] = (0.0, 0.0, 0.0, 1.0)
-    return np.maximum(moments, 0.0), quats
-
-
 __all__ = [
     "OVERLAP_TOLERANCE_M",
-    "box_inertia",
     "boxes_overlap",
-    "cylinder_inertia",
     "frame_from_normal_tangent",
     "matrices_to_quats",
     "matrix_to_quat",
-    "principal_inertias",
     "rotation_about_x",
-    "sphere_inertia",
     "vec3",
 ]

@@ -23,19 +23,20 @@ connectors; all joints bend in the vertical plane, the organism lying flat):
 * **T-n**: a centre module with a left, a right and a front arm (3 extremities);
 * **H-n**: a two-module cross-bar with a left and a right leg at each end (4 extremities).
 
-Other rooms add reference bodies by listing a module in ``REFERENCE_MODULES`` that exposes
-``REFERENCES: tuple[ReferenceBody, ...]`` (one line).
+Bodies that are not trees of modules are built as plans: the LocoKit quadruped
+(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs). To add a reference body, add a
+:class:`ReferenceBody` to ``_BUILT_IN`` (one entry).
 """
 
 from __future__ import annotations
 
-import importlib
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 from bodies.develop import DevelopLimits, develop
 from bodies.errors import BodyError
+from bodies.locokit import quadruped_plan
 from bodies.plan import BodyPlan
 from genome.body import BodyGenome, ModuleGene
 from genome.families.robogen import ACTIVE_HINGE, BRICK, CORE
@@ -172,21 +173,12 @@ _BUILT_IN: tuple[ReferenceBody, ...] = (
                   description="YaMoR T shape, 7 modules (3 extremities)"),
     ReferenceBody(name="yamor-h", family="yamor", make_genome=yamor_h,
                   description="YaMoR H shape, 10 modules (4 extremities)"),
+    ReferenceBody(name="locokit-quadruped", family="locokit", make_plan=quadruped_plan,
+                  description=("LocoKit quadruped (paper 000 Fig. 2): 4 four-bar legs, 8 "
+                               "continuously rotating actuators in the body, 4 loop constraints")),
 )
 
-REFERENCE_MODULES: tuple[str, ...] = ("bodies.locokit",)
-"""Modules exposing ``REFERENCES: tuple[ReferenceBody, ...]`` to add (e.g. ``bodies.locokit``)."""
-
-
-def _load_references(module_names: tuple[str, ...]) -> dict[str, ReferenceBody]:
-    bodies = {body.name: body for body in _BUILT_IN}
-    for module_name in module_names:
-        for body in importlib.import_module(module_name).REFERENCES:
-            bodies[body.name] = body
-    return bodies
-
-
-REFERENCE_BODIES: dict[str, ReferenceBody] = _load_references(REFERENCE_MODULES)
+REFERENCE_BODIES: dict[str, ReferenceBody] = {body.name: body for body in _BUILT_IN}
 """Every reference body by name, in listing order (read-only by convention)."""
 
 
@@ -227,7 +219,6 @@ def reference_plan(name: str, limits: DevelopLimits | None = None) -> BodyPlan:
 __all__ = [
     "MAX_YAMOR_SHAPE_MODULES",
     "REFERENCE_BODIES",
-    "REFERENCE_MODULES",
     "YAMOR_SHAPES",
     "ReferenceBody",
     "gecko",

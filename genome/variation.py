@@ -65,14 +65,14 @@ def mutate_body(
 def add_subtree(
     family: Family, genome: BodyGenome, rng: np.random.Generator, limits: BodyLimits
 ) -> BodyGenome | None:
-    room = limits.max_modules - count_modules(genome.root)
-    if room < 1:
+    space_left = limits.max_modules - count_modules(genome.root)
+    if space_left < 1:
         return None
     openings = open_slots(family, genome.root, max_depth=limits.max_depth)
     if not openings:
         return None
     index_path, slot = openings[int(rng.integers(len(openings)))]
-    size = int(rng.integers(1, min(ADD_SUBTREE_MAX_GENES, room) + 1))
+    size = int(rng.integers(1, min(ADD_SUBTREE_MAX_GENES, space_left) + 1))
     below = limits.max_depth - len(index_path) - 1
     subtree = random_subtree(family, slot, rng, size=size, max_depth=below)
     return replace(genome, root=add_child(genome.root, index_path, subtree))

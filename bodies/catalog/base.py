@@ -10,8 +10,9 @@ side) or *part 1* (moved by the joint). Development fuses part 0 into the link o
 slot and starts a new link for part 1.
 
 Adding a catalog: write ``bodies/catalog/<family>.py`` exposing ``CATALOG: Catalog`` and add its
-module name to ``CATALOG_MODULES`` in ``bodies/catalog/__init__.py`` (one line). A family whose
-bodies are not trees of this kind (closed loops) can set ``Catalog.develop_override``.
+module name to ``CATALOG_MODULES`` in ``bodies/catalog/__init__.py`` (one line). Bodies that are
+not trees of modules (closed loops, e.g. the LocoKit quadruped of :mod:`bodies.locokit`) are
+built as plans directly, without development.
 """
 
 from __future__ import annotations
@@ -19,15 +20,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from bodies.errors import BodyError
 from bodies.plan import IDENTITY_QUAT, JointKind, Quat, ShapeKind, Vec3
-
-if TYPE_CHECKING:
-    from bodies.develop import DevelopLimits
-    from bodies.plan import BodyPlan
-    from genome.body import BodyGenome
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -93,8 +88,6 @@ class Catalog:
     family: str
     modules: Mapping[str, GeometryFunction]
     description: str = ""
-    develop_override: Callable[[BodyGenome, DevelopLimits], BodyPlan] | None = None
-    """If set, ``bodies.develop.develop`` hands genomes of this family to it (with the limits)."""
 
     def geometry(self, module_type: str, params: tuple[float, ...] = ()) -> ModuleGeometry:
         try:

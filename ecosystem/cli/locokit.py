@@ -25,7 +25,8 @@ from typing import Any
 
 from ecosystem.cli.errors import UserError
 
-EXPERIMENTS = ("learn", "failure", "legs", "leg-extremes")
+COUNTS = ("trials", "iterations", "playback_windows", "failure_iterations", "leg_iterations")
+"""Number options that count something: each must be >= 1."""
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -56,12 +57,18 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def run(args: argparse.Namespace) -> int:
-    for name in ("trials", "iterations", "playback_windows", "failure_iterations",
-                 "leg_iterations"):
+def check_numbers(args: argparse.Namespace) -> None:
+    """UserError naming the option if a count is below 1 or the seed is negative."""
+    for name in COUNTS:
         value = getattr(args, name, None)
         if value is not None and value < 1:
             raise UserError(f"--{name.replace('_', '-')} must be >= 1, got {value}")
+    if args.seed < 0:
+        raise UserError(f"--seed must be >= 0, got {args.seed}")
+
+
+def run(args: argparse.Namespace) -> int:
+    check_numbers(args)
     result = _experiment(args)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -72,12 +79,13 @@ def run(args: argparse.Namespace) -> int:
 
 def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     from bodies.locokit import quadruped_plan
-    from ecosystem.studies import locokit as lk
+    from ecosystem.studies.locokit import experiments as lk
+    from ecosystem.studies.locokit.legs import LegSpsaSettings, find_leg_extremes
 
     if args.experiment == "leg-extremes":
-        settings = lk.LegSpsaSettings(iterations=args.leg_iterations or 100)
+        settings = LegSpsaSettings(iterations=args.leg_iterations or 100)
         return {"experiment": "leg-extremes",
-                **lk.find_leg_extremes(rng=_rng(args.seed), settings=settings)}
+                **find_leg_extremes(rng=_rng(args.seed), settings=settings)}
     budget = lk.GaitBudget(
         iterations=args.iterations, playback_windows=args.playback_windows,
         failure_iterations=getattr(args, "failure_iterations", 40),
@@ -93,7 +101,7 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
             for i, failure in enumerate(which)
         ]
         return {"experiment": "failure", "runs": runs}
-    legs = lk.LegSpsaSettings(iterations=args.leg_iterations or 200)
+    legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
     return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
                               rrd_path=args.rrd, narrow=args.narrow)
 

@@ -13,8 +13,8 @@ from bodies.catalog import get_catalog
 from bodies.catalog import locokit as catalog
 from bodies.errors import BodyError
 from bodies.library import REFERENCE_BODIES, reference_plan
-from bodies.locokit import (
-    LEG_NAMES,
+from bodies.locokit import LEG_NAMES, quadruped_plan
+from bodies.locokit_leg import (
     MANUAL_LEG,
     LegDesign,
     LegFitnessWeights,
@@ -24,7 +24,6 @@ from bodies.locokit import (
     knee_and_foot_mm,
     max_step_length_mm,
     narrow_limits,
-    quadruped_plan,
     reachable_area_mm2,
     scale_leg,
     step_length_mm,

@@ -1,4 +1,4 @@
-"""Developed bodies build in PyBullet (room "sim"'s builder) and rest with their joints at zero.
+"""Developed bodies build in PyBullet (``ecosystem.sim.build``) and rest with their joints at zero.
 
 Reference bodies are built standing in their development pose and must stay put from the first
 step. A random body need not be statically stable in its development pose (a limb may stick out

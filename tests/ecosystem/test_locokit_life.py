@@ -13,20 +13,24 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from bodies.locokit import quadruped_plan
+from bodies.locokit_leg import LegFitnessWeights
 from bodies.plan import BodyPlan
 from ecosystem.cli.main import main
-from ecosystem.studies.locokit import (
+from ecosystem.studies.locokit.experiments import (
+    GaitBudget,
+    fixed_gait_velocity,
+    gait_trial,
+    learning_experiment,
+)
+from ecosystem.studies.locokit.legs import LegSpsaSettings, find_leg_extremes
+from ecosystem.studies.locokit.recording import LifeRecording
+from ecosystem.studies.locokit.robot import (
     DIAGONAL_TROT,
     HIND_LEG_JOINTS,
     ZERO_GAIT,
-    GaitBudget,
     GaitSettings,
-    LifeRecording,
     OnlineRobot,
-    fixed_gait_velocity,
-    gait_trial,
     learn_online,
-    learning_experiment,
     spsa_for,
 )
 
@@ -126,6 +130,42 @@ def test_tol_locokit_learn_json() -> None:
 def test_tol_locokit_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["locokit", "failure", "--iterations", "0"]) == 2
     assert "--iterations must be >= 1" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "option"),
+    [
+        (["learn", "--seed", "-1"], "--seed"),
+        (["learn", "--trials", "0"], "--trials"),
+        (["learn", "--iterations", "-3"], "--iterations"),
+        (["learn", "--playback-windows", "0"], "--playback-windows"),
+        (["leg-extremes", "--seed", "-1"], "--seed"),
+        (["leg-extremes", "--leg-iterations", "0"], "--leg-iterations"),
+    ],
+)
+def test_tol_locokit_names_a_bad_number_in_one_line_before_any_work(
+    argv: list[str], option: str, capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def no_work(*args: object, **kwargs: object) -> None:
+        raise AssertionError("an experiment started despite a bad option")
+
+    monkeypatch.setattr("ecosystem.studies.locokit.legs.find_leg_extremes", no_work)
+    monkeypatch.setattr("ecosystem.studies.locokit.experiments.learning_experiment", no_work)
+    assert main(["locokit", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and option in err and "Traceback" not in err
+
+
+@pytest.mark.slow
+def test_leg_fitness_extremes_are_what_leg_extremes_finds() -> None:
+    """The eq. 8 normalizers in LegFitnessWeights are ``tol locokit leg-extremes --seed 0``."""
+    found = find_leg_extremes(rng=np.random.default_rng(0),
+                              settings=LegSpsaSettings(iterations=100))
+    weights = LegFitnessWeights()
+    assert round(found["area_max_mm2"]) == weights.area_max_mm2
+    assert round(found["step_max_mm"], 1) == weights.step_max_mm
+    assert round(found["length_min_mm"], 1) == weights.length_min_mm
 
 
 def test_short_learning_run_beats_the_all_zero_start() -> None:

@@ -1,7 +1,7 @@
 """Small hand-made body plans for the simulator's tests and benchmarks.
 
 They are written directly as :class:`bodies.plan.BodyPlan` values (no genome, no development), so
-the simulator can be checked independently of room "morph": a single brick, a hinged chain
+the simulator can be checked independently of ``bodies.develop``: a single brick, a hinged chain
 (snake-like), a six-hinge quadruped with a tail, and a four-bar loop. Dimensions are RoboGen-like
 (core 9 cm cube 0.25 kg, segments 6 cm, servo 1 Nm / 6 rad/s).
 """
@@ -11,9 +11,8 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from bodies.geometry import box_inertia
+from bodies.inertia import shapes_inertia
 from bodies.plan import BodyPlan, Joint, JointKind, Link, LoopConstraint, PlacedModule, Shape, Vec3
 
 SERVO_TORQUE_NM = 1.0
@@ -25,29 +24,16 @@ SEGMENT_MASS_KG = 0.05
 
 
 def make_link(index: int, name: str, shapes: tuple[Shape, ...]) -> Link:
-    """A link with the exact mass properties of its solid boxes (principal axes from eigh)."""
-    masses = np.array([s.mass_kg for s in shapes])
-    centers = np.array([s.position_m for s in shapes], dtype=float)
-    mass = float(masses.sum())
-    com = masses @ centers / mass
-    tensor = np.zeros((3, 3))
-    for shape, center in zip(shapes, centers, strict=True):
-        rot = Rotation.from_quat(shape.orientation_xyzw).as_matrix()
-        offset = center - com
-        tensor += rot @ box_inertia(np.asarray(shape.size_m, dtype=float), shape.mass_kg) @ rot.T
-        tensor += shape.mass_kg * (offset @ offset * np.eye(3) - np.outer(offset, offset))
-    moments, axes = np.linalg.eigh(tensor)
-    if np.linalg.det(axes) < 0:
-        axes[:, 0] = -axes[:, 0]
-    quat = Rotation.from_matrix(axes).as_quat()
+    """A link with the exact mass properties of its solid boxes (:mod:`bodies.inertia`)."""
+    inertia = shapes_inertia(shapes)
     return Link(
         index=index,
         name=name,
         shapes=shapes,
-        mass_kg=mass,
-        com_m=tuple(float(v) for v in com),  # type: ignore[arg-type]
-        inertia_diag_kg_m2=tuple(float(v) for v in moments),  # type: ignore[arg-type]
-        inertia_orientation_xyzw=tuple(float(v) for v in quat),  # type: ignore[arg-type]
+        mass_kg=inertia.mass_kg,
+        com_m=inertia.com_m,
+        inertia_diag_kg_m2=inertia.moments_kg_m2,
+        inertia_orientation_xyzw=inertia.axes_xyzw,
     )
 
 

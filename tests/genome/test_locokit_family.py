@@ -1,5 +1,5 @@
-"""The LocoKit gene vocabulary through room morph's machinery (random, mutate, crossover,
-JSON, develop)."""
+"""The LocoKit gene vocabulary through the genome and development machinery (random, mutate,
+crossover, JSON, develop)."""
 
 from __future__ import annotations
 
