@@ -61,7 +61,7 @@ def _controllers(name: str, plan: BodyPlan) -> list[tuple[str, Controller]]:
     spec = make_brain(name, plan)
     if isinstance(spec, CppnBrain):
         return [
-            (f"cppn{s}", spec.controller_from_cppn(spec.random_cppn(np.random.default_rng(s))))
+            (f"cppn{s}", spec.controller_for(spec.random_genome(np.random.default_rng(s))))
             for s in SEEDS
         ]
     runs = [("default", spec.controller(spec.initial_parameters()))]

@@ -8,8 +8,8 @@ Every (body, learner, seed) run is one task of a local process pool of ``--worke
 inside a task the learning runs its episodes one after the other (sequential learners such as the
 (1+1)-ES or RL PoWER cannot use more than one core, whole runs can). Each run is exactly what
 ``tol learn BODY --brain B --learner L --evaluations N --seconds T --seed S`` does (the same
-defaults, :func:`ecosystem.life.infancy.prepare_infancy`), with brain ``cpg`` for vector learners
-and ``cppn-cpg`` for ``neat``. The JSON file is rewritten after every finished run, and
+defaults, :func:`ecosystem.life.learner_setup.prepare_infancy`), with brain ``cpg`` for vector
+learners and ``cppn-cpg`` for ``neat``. The JSON file is rewritten after every finished run, and
 ``--resume`` skips the runs it already holds, so an interrupted benchmark loses nothing;
 ``--table-only`` prints the table of the runs in the JSON file without running any.
 Markdown goes to stdout, progress to stderr.
@@ -46,7 +46,7 @@ class Job:
 
     @property
     def brain(self) -> str:
-        from ecosystem.life.infancy import CPPN_LEARNERS
+        from learners import CPPN_LEARNERS
 
         return CPPN_BRAIN if self.learner in CPPN_LEARNERS else DIRECT_BRAIN
 
@@ -59,7 +59,8 @@ def run_job(job: Job) -> dict[str, Any]:
     """One learning run (in a worker process); its numbers as a JSON-able dict."""
     from bodies.library import reference_plan
     from brains import make_brain
-    from ecosystem.life.infancy import learn, prepare_infancy
+    from ecosystem.life.infancy import learn
+    from ecosystem.life.learner_setup import prepare_infancy
     from ecosystem.sim.episode import EpisodeSettings
 
     plan = reference_plan(job.body)

@@ -1,6 +1,8 @@
 """Brains: controllers for any body plan, and the CPPN/HyperNEAT mapping onto them.
 
-``make_brain(name, plan, **options)`` builds the brain spec ``name`` for a body:
+``make_brain(name, plan, **options)`` builds the brain ``name`` for a body, a
+:class:`brains.base.Brain` (the one interface of every brain: its genome, its controllers, what
+a learner starts from):
 
 ==============  ===========================================  =================================
 name            spec                                         options (see each module's doc)
@@ -34,7 +36,18 @@ from typing import Any
 import numpy as np
 
 from bodies.plan import BodyPlan
-from brains.base import BrainError, BrainSpec, Controller, Sensors, check_parameters
+from brains.base import (
+    Brain,
+    BrainError,
+    BrainSpec,
+    Candidate,
+    Controller,
+    GenomeRules,
+    GenomeVariation,
+    LearnerStart,
+    Sensors,
+    check_parameters,
+)
 from brains.cpg import CpgSpec
 from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain, make_cppn_brain
 from brains.hopf import HopfSpec
@@ -77,8 +90,8 @@ def brain_options(name: str) -> tuple[str, ...]:
     return tuple(fields)
 
 
-def make_brain(name: str, plan: BodyPlan, **options: Any) -> BrainSpec:
-    """The brain spec ``name`` for ``plan``; BrainError for an unknown name or option."""
+def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
+    """The brain ``name`` for ``plan``; BrainError for an unknown name or option."""
     allowed = brain_options(name)
     unknown = sorted(set(options) - set(allowed))
     if unknown:
@@ -95,8 +108,8 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> BrainSpec:
         raise BrainError(f"brain {name!r}: bad options {options}: {error}") from error
     if name in CPPN_BRAIN_NAMES:
         return make_cppn_brain(name, direct, cppn_config)
-    spec: BrainSpec = direct
-    return spec
+    brain: Brain = direct
+    return brain
 
 
 def map_parameters(
@@ -121,13 +134,18 @@ def map_parameters(
 
 __all__ = [
     "BRAIN_NAMES",
+    "Brain",
     "BrainError",
     "BrainSpec",
     "BrainTopology",
+    "Candidate",
     "Controller",
     "CpgSpec",
     "CppnBrain",
+    "GenomeRules",
+    "GenomeVariation",
     "HopfSpec",
+    "LearnerStart",
     "Sensors",
     "SineSpec",
     "SplineSpec",

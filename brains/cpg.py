@@ -51,7 +51,8 @@ import numpy as np
 from scipy.linalg import expm
 
 from brains.base import BrainError, Sensors, check_parameters
-from brains.topology import BrainTopology, JointRangeMap, LayoutSpec, ParameterLayout
+from brains.direct import DirectBrain
+from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
 Parametrization = Literal["full", "compact"]
 
@@ -74,7 +75,7 @@ INITIAL_NOISE_FRACTION = 0.25
 
 
 @dataclass(frozen=True, kw_only=True)
-class CpgSpec(LayoutSpec):
+class CpgSpec(DirectBrain):
     """Differential-oscillator CPG for one body (see the module doc for the equations).
 
     ``frequency_hz`` is the time scale (a unit-weight pair's frequency), ``initial_amplitude`` the

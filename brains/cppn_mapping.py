@@ -30,12 +30,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from brains.base import BrainError, Controller, check_parameters
+from brains.base import (
+    Brain,
+    BrainError,
+    Candidate,
+    Controller,
+    GenomeRules,
+    GenomeVariation,
+    LearnerStart,
+    Resampler,
+    check_parameters,
+)
 from brains.cpg import JOINT_PARAMETERS, CpgSpec
 from brains.cppn_network import cppn_network
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
-from genome.cppn import CppnConfig, CppnGenome, random_cppn
+from genome.brain_genome import BrainGenome, GenomeKind
+from genome.cppn import CppnConfig, CppnGenome, crossover_cppn, mutate_cppn, random_cppn
 
 CPPN_BRAIN_NAMES: tuple[str, ...] = ("cppn-cpg", "cppn-spline", "hyperneat")
 
@@ -77,12 +88,68 @@ class CppnBrain:
         low, high = self.direct.bounds()
         return low + unit * (high - low)
 
-    def controller_from_cppn(self, cppn: CppnGenome) -> Controller:
-        return self.direct.controller(self.express(cppn))
+    # Brain: the genome is the CPPN, the candidates of a CPPN learner too.
+    @property
+    def genome_kind(self) -> GenomeKind:
+        return "cppn"
 
-    def random_cppn(self, rng: np.random.Generator, *, key: int = 0) -> CppnGenome:
+    def random_genome(self, rng: np.random.Generator) -> BrainGenome:
         """A random CPPN of this brain's shape."""
-        return random_cppn(self.cppn_config, rng, key=key)
+        return random_cppn(self.cppn_config, rng)
+
+    def child_genome(
+        self,
+        a: BrainGenome,
+        b: BrainGenome,
+        rng: np.random.Generator,
+        fresh_rng: np.random.Generator,
+        variation: GenomeVariation,
+    ) -> BrainGenome:
+        """NEAT crossover with probability ``crossover_probability`` (else ``a``), then one
+        ``mutate_cppn`` with probability ``mutation_rate``; ``fresh_rng`` is not used."""
+        first, second = self._cppn(a), self._cppn(b)
+        crossing = rng.random() < variation.crossover_probability
+        child = crossover_cppn(first, second, self.cppn_config, rng) if crossing else first
+        if rng.random() < variation.mutation_rate:
+            child = mutate_cppn(child, self.cppn_config, rng)
+        return child
+
+    def bodiless(self) -> GenomeRules:
+        """This brain: a CPPN does not depend on the body it is expressed on."""
+        return self
+
+    def born_candidate(self, genome: BrainGenome) -> Candidate:
+        return self._cppn(genome)
+
+    def learned_genome(self, candidate: Candidate) -> BrainGenome:
+        return self._cppn(candidate)
+
+    def controller_for(self, candidate: Candidate) -> Controller:
+        """The direct controller of the CPPN ``candidate``'s expression."""
+        return self.direct.controller(self.express(self._cppn(candidate)))
+
+    def learner_start(
+        self, kind: GenomeKind, x0: Candidate | None, rng: np.random.Generator
+    ) -> LearnerStart:
+        """A CPPN learner evolves this brain's CPPNs (``x0``: the seed genome); a vector learner
+        tunes the direct brain from ``x0`` or from a random CPPN's expression (drawn from
+        ``rng``)."""
+        if kind == "cppn":
+            seed = None if x0 is None else self._cppn(x0)
+            return LearnerStart(
+                brain=self, initial=seed, cppn_config=self.cppn_config, seed_genome=seed
+            )
+        if x0 is None:
+            x0 = self.express(random_cppn(self.cppn_config, rng))
+        return self.direct.learner_start(kind, x0, rng)
+
+    def growing(self, points: int) -> tuple[Brain, Resampler] | None:
+        return None
+
+    def _cppn(self, genome: BrainGenome | Candidate) -> CppnGenome:
+        if not isinstance(genome, CppnGenome):
+            raise BrainError(f"brain {self.name!r} takes a CPPN genome, not a parameter vector")
+        return genome
 
     # BrainSpec, delegated to the direct spec (learning on expressed parameters).
     @property

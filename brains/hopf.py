@@ -62,7 +62,8 @@ from typing import Literal
 import numpy as np
 
 from brains.base import BrainError, Sensors, check_parameters
-from brains.topology import BrainTopology, LayoutSpec, ParameterLayout
+from brains.direct import DirectBrain
+from brains.topology import BrainTopology, ParameterLayout
 
 HopfMode = Literal["oscillate", "rotate"]
 InitialPhase = Literal["clock", "locked"]
@@ -71,7 +72,7 @@ _FREQUENCY_BOUNDS_HZ = (0.05, 5.0)
 
 
 @dataclass(frozen=True, kw_only=True)
-class HopfSpec(LayoutSpec):
+class HopfSpec(DirectBrain):
     """Hopf CPG with a central clock for one body (equations and layout in the module doc).
 
     ``gamma`` (1/s) is the radial convergence rate constant, ``coupling_weight`` and

@@ -25,13 +25,14 @@ from functools import cached_property
 import numpy as np
 
 from brains.base import BrainError, Sensors, check_parameters
-from brains.topology import BrainTopology, JointRangeMap, LayoutSpec, ParameterLayout
+from brains.direct import DirectBrain
+from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
 FREQUENCY_BOUNDS_HZ = (0.1, 3.0)
 
 
 @dataclass(frozen=True, kw_only=True)
-class SineSpec(LayoutSpec):
+class SineSpec(DirectBrain):
     """Open-loop sinusoidal pattern generator for one body (module doc: equation and layout)."""
 
     topology: BrainTopology

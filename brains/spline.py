@@ -25,8 +25,9 @@ from functools import cached_property
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from brains.base import BrainError, Sensors, check_parameters
-from brains.topology import BrainTopology, JointRangeMap, LayoutSpec, ParameterLayout
+from brains.base import Brain, BrainError, Resampler, Sensors, check_parameters
+from brains.direct import DirectBrain
+from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
 INITIAL_NOISE_SIGMA = 0.1
 
@@ -51,7 +52,7 @@ def resample_values(values: np.ndarray, n_new: int) -> np.ndarray:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SplineSpec(LayoutSpec):
+class SplineSpec(DirectBrain):
     """Cyclic splines with ``n_points`` control values per joint and a cycle of ``period_s``."""
 
     topology: BrainTopology
@@ -92,6 +93,20 @@ class SplineSpec(LayoutSpec):
         """Parameters for :meth:`with_points` ``(n_new)`` tracing the same splines."""
         return resample_values(self.values(parameters), n_new).reshape(-1)
 
+    def sized(self, n_parameters: int) -> SplineSpec:
+        """This brain with ``n_parameters`` values in all (any whole number per joint).
+
+        RL PoWER grows the splines during learning (:mod:`learners.power`); a vector that is not
+        a whole number of points per joint keeps this brain, whose controller names the length.
+        """
+        n_joints = self.topology.n_joints
+        if n_parameters == self.n_parameters or n_joints == 0 or n_parameters % n_joints:
+            return self
+        return self.with_points(n_parameters // n_joints)
+
+    def growing(self, points: int) -> tuple[Brain, Resampler] | None:
+        return self.with_points(points), SplineResampler(self.topology.n_joints)
+
     def controller(self, parameters: np.ndarray) -> SplineController:
         below, above = self.topology.half_ranges
         return SplineController(
@@ -100,6 +115,18 @@ class SplineSpec(LayoutSpec):
             below=below,
             above=above,
         )
+
+
+@dataclass(frozen=True)
+class SplineResampler:
+    """Picklable growth step: a vector of ``n`` points per joint -> ``n + 1`` points per joint,
+    tracing the same periodic splines (:func:`resample_values`)."""
+
+    n_joints: int
+
+    def __call__(self, vector: np.ndarray) -> np.ndarray:
+        values = np.asarray(vector, dtype=float).reshape(self.n_joints, -1)
+        return resample_values(values, values.shape[1] + 1).reshape(-1)
 
 
 class SplineController:
@@ -133,4 +160,4 @@ class SplineController:
         return ((c3 * d + c2) * d + c1) * d + c0
 
 
-__all__ = ["SplineController", "SplineSpec", "cyclic_splines", "resample_values"]
+__all__ = ["SplineController", "SplineResampler", "SplineSpec", "cyclic_splines", "resample_values"]

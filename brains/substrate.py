@@ -37,14 +37,15 @@ from functools import cached_property
 import numpy as np
 
 from brains.base import BrainError, Sensors, check_parameters
-from brains.topology import BrainTopology, JointRangeMap, LayoutSpec, ParameterLayout
+from brains.direct import DirectBrain
+from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
 WEIGHT_LIMIT = 2.0
 INITIAL_NOISE_FRACTION = 0.25
 
 
 @dataclass(frozen=True, kw_only=True)
-class SubstrateSpec(LayoutSpec):
+class SubstrateSpec(DirectBrain):
     """The closed-loop substrate network of one body (module doc: layers and layout)."""
 
     topology: BrainTopology

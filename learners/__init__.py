@@ -1,14 +1,16 @@
 """Learners behind one ask/tell interface (maximizing); see :mod:`learners.base` for the contract.
 
 ``make_learner(name, x0=..., bounds=..., rng=..., **options)`` builds a learner by name;
-:data:`LEARNER_NAMES` lists them in a stable order. The NEAT learner takes
-``cppn_config=...`` (and optionally ``seed_genome=...``) instead of ``x0`` and ``bounds``.
+:data:`LEARNER_NAMES` lists them in a stable order. :func:`learner_genome_kind` says what
+candidates a learner proposes: ``"vector"`` learners take ``x0`` and ``bounds``, ``"cppn"``
+learners (NEAT) take ``cppn_config=...`` (and optionally ``seed_genome=...``) instead.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from genome.brain_genome import GenomeKind
 from learners import (  # noqa: F401  (importing registers every learner)
     annealing,
     cmaes,
@@ -34,8 +36,24 @@ LEARNER_NAMES: tuple[str, ...] = (
 )
 """Every learner's registry name, in the order of the documentation."""
 
-VECTOR_LEARNERS: tuple[str, ...] = tuple(name for name in LEARNER_NAMES if name != "neat")
-"""The learners over float vectors (all but ``neat``, which evolves CPPN genomes)."""
+CPPN_LEARNERS: tuple[str, ...] = ("neat",)
+"""The learners that evolve CPPN genomes."""
+
+VECTOR_LEARNERS: tuple[str, ...] = tuple(n for n in LEARNER_NAMES if n not in CPPN_LEARNERS)
+"""The learners over float vectors."""
+
+_ARGUMENTS: dict[GenomeKind, tuple[str, ...]] = {
+    "vector": ("x0", "bounds", "rng"),
+    "cppn": ("cppn_config", "rng"),
+}
+
+
+def learner_genome_kind(name: str) -> GenomeKind:
+    """What ``name`` proposes: ``"cppn"`` genomes or ``"vector"`` parameters; LearnerError if
+    unknown."""
+    if name not in REGISTRY:
+        raise LearnerError(f"unknown learner {name!r} (known: {', '.join(LEARNER_NAMES)})")
+    return "cppn" if name in CPPN_LEARNERS else "vector"
 
 
 def make_learner(name: str, **arguments: Any) -> Learner:
@@ -44,28 +62,25 @@ def make_learner(name: str, **arguments: Any) -> Learner:
     Raises :class:`LearnerError` for an unknown name (listing the known ones), missing or
     wrong arguments, and bad options (naming the option).
     """
-    factory = REGISTRY.get(name)
-    if factory is None:
-        raise LearnerError(f"unknown learner {name!r} (known: {', '.join(LEARNER_NAMES)})")
-    if name == "neat":
-        required: tuple[str, ...] = ("cppn_config", "rng")
-    else:
-        required = ("x0", "bounds", "rng")
-        if "cppn_config" in arguments:
-            raise LearnerError(f"learner {name!r} takes x0 and bounds, not cppn_config")
+    kind = learner_genome_kind(name)
+    required = _ARGUMENTS[kind]
+    if kind == "vector" and "cppn_config" in arguments:
+        raise LearnerError(f"learner {name!r} takes x0 and bounds, not cppn_config")
     missing = [key for key in required if key not in arguments]
     if missing:
         raise LearnerError(f"learner {name!r}: missing argument {missing[0]!r}")
-    return factory(**arguments)
+    return REGISTRY[name](**arguments)
 
 
 __all__ = [
+    "CPPN_LEARNERS",
     "LEARNER_NAMES",
     "REGISTRY",
     "VECTOR_LEARNERS",
     "Best",
     "Learner",
     "LearnerError",
+    "learner_genome_kind",
     "load_state",
     "make_learner",
     "save_state",

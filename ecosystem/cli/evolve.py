@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from concurrent.futures import Executor
 from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
@@ -186,20 +187,14 @@ def _evolve_in(store: Any, config: EvolveConfig, executor: Any) -> list[Any]:
         )
 
 
-def _executor(config: EvolveConfig) -> AbstractContextManager[Any]:
-    from ecosystem.runs.executors import ExecutorError, make_executor
+def _executor(config: EvolveConfig) -> AbstractContextManager[Executor | None]:
+    """The executor of the ``[execution]`` section (see ``ecosystem.runs.executors``)."""
+    from ecosystem.runs.executors import open_executor
 
     execution = config.execution
     scheduler = execution.scheduler or None
     workers = None if scheduler is not None else execution.workers
-    try:
-        return make_executor(execution.executor, workers=workers, scheduler=scheduler)
-    except ExecutorError as error:
-        raise UserError(f"execution: {error}") from None
-    except (OSError, TimeoutError) as error:
-        raise UserError(
-            f"execution: cannot reach the Dask scheduler {scheduler}: {error}"
-        ) from None
+    return open_executor(execution.executor, workers=workers, scheduler=scheduler)
 
 
 def _record(store: Any, config: EvolveConfig) -> Path | None:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -28,6 +28,13 @@ from ecosystem.cli.bodies import resolve_body
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_parameter_vector
 from ecosystem.cli.progress import StderrProgress
+
+if TYPE_CHECKING:
+    from bodies.plan import BodyPlan
+    from brains.base import Brain
+    from ecosystem.life.batch_evaluator import LearningProgress
+    from ecosystem.life.learning import LearningResult
+    from ecosystem.sim.episode import EpisodeSettings
 
 DEFAULT_BRAIN = "cpg"
 DEFAULT_LEARNER = "cmaes"
@@ -75,7 +82,10 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ecosystem.life.infancy import check_budget, learn, prepare_infancy
+    from ecosystem.life.infancy import learn
+    from ecosystem.life.learner_setup import prepare_infancy
+    from ecosystem.life.learning import check_budget
+    from ecosystem.runs.executors import open_executor
     from ecosystem.sim.episode import EpisodeSettings
 
     check_budget(args.evaluations)
@@ -90,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
         evaluations=args.evaluations,
     )
     episode = EpisodeSettings(seconds=args.seconds)
-    with _executor(args) as executor, _ProgressBar(args.evaluations) as bar:
+    executor_context = open_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
+    with executor_context as executor, _ProgressBar(args.evaluations) as bar:
         result = learn(
             plan,
             setup.brain,
@@ -111,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def make_named_brain(name: str, plan: Any) -> Any:
+def make_named_brain(name: str, plan: BodyPlan) -> Brain:
     from brains import make_brain
 
     return make_brain(name, plan)
@@ -136,33 +147,21 @@ def parse_options(pairs: list[str]) -> dict[str, Any]:
     return options
 
 
-def _executor(args: argparse.Namespace) -> Any:
-    """The executor of ``--executor/--workers/--scheduler``; one worker runs in this process."""
-    from contextlib import nullcontext
-
-    from ecosystem.runs.executors import ExecutorError, make_executor
-
-    if args.executor == "local" and args.workers == 1 and args.scheduler is None:
-        return nullcontext(None)
-    try:
-        return make_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
-    except ExecutorError as error:
-        raise UserError(str(error)) from error
-
-
 class _ProgressBar(StderrProgress):
     """Evaluations, best fitness and ETA of an infancy."""
 
     def __init__(self, total: int) -> None:
         super().__init__(total, head="learning")
 
-    def update(self, event: Any) -> None:
+    def update(self, event: LearningProgress) -> None:
         self.show(event.evaluations_done, best=f"{event.best_fitness:.4g}")
 
 
-def learning_report(args: argparse.Namespace, result: Any, brain: Any) -> dict[str, Any]:
+def learning_report(
+    args: argparse.Namespace, result: LearningResult, brain: Brain
+) -> dict[str, Any]:
     """The JSON object of ``tol learn --json``."""
-    from ecosystem.life.infancy import parameters_to_json
+    from ecosystem.life.infancy_json import candidate_to_json, result_summary
 
     report: dict[str, Any] = {
         "body": args.body,
@@ -170,9 +169,9 @@ def learning_report(args: argparse.Namespace, result: Any, brain: Any) -> dict[s
         "learner": args.learner,
         "seed": args.seed,
         "seconds": args.seconds,
-        **result.summary(),
+        **result_summary(result),
         "curve": list(result.curve),
-        "best_parameters": parameters_to_json(result.best_parameters),
+        "best_parameters": candidate_to_json(result.best_parameters),
     }
     if result.best_outcome is not None:
         report["best_outcome"] = result.best_outcome.summary()
@@ -191,15 +190,16 @@ def _print_summary(report: dict[str, Any]) -> None:
     print("\n".join(lines))
 
 
-def _record(path: Path, plan: Any, brain: Any, result: Any, episode: Any) -> None:
+def _record(
+    path: Path, plan: BodyPlan, brain: Brain, result: LearningResult, episode: EpisodeSettings
+) -> None:
     """Write the learning curve and the best individual's episode (re-simulated) to ``path``.
 
     Layout: ``learning/fitness`` (every evaluation, ``evaluation`` timeline),
     ``learning/best_so_far``, ``learning/summary`` (text) and the best episode under ``best/``
     (see :mod:`ecosystem.runs.recorder`).
     """
-    from ecosystem.life.evaluation import make_controller
-    from ecosystem.life.infancy import parameters_to_json
+    from ecosystem.life.infancy_json import candidate_to_json
     from ecosystem.runs.recorder import RerunRecorder
     from ecosystem.sim.episode import recording_settings, run_episode
 
@@ -208,16 +208,16 @@ def _record(path: Path, plan: Any, brain: Any, result: Any, episode: Any) -> Non
         recorder.log_series("learning/fitness", curve, name="fitness")
         recorder.log_series("learning/best_so_far", np.maximum.accumulate(curve), name="best")
         recorder.log_text("learning/summary", _summary_markdown(result))
-        controller = make_controller(brain, result.best_parameters)
+        controller = brain.controller_for(result.best_parameters)
         run_episode(plan, controller, recording_settings(episode), recorder=recorder)
         recorder.log_text(
             "best/parameters",
-            json.dumps(parameters_to_json(result.best_parameters)),
+            json.dumps(candidate_to_json(result.best_parameters)),
             media_type="text/plain",
         )
 
 
-def _summary_markdown(result: Any) -> str:
+def _summary_markdown(result: LearningResult) -> str:
     return "\n".join(
         [
             f"# Infancy with {result.learner}",

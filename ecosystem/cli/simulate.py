@@ -4,11 +4,13 @@
                  --seconds T --seed S [--params FILE] [--rrd OUT.rrd] [--json]
 
 BODY is a reference body name (``tol bodies``), a body genome JSON file, or ``-`` (stdin).
-Without ``--params`` the brain starts from ``initial_parameters(rng)`` with
-``rng = numpy.random.default_rng(S)``; a CPPN brain gets a random CPPN from the same rng.
+Without ``--params`` the brain is born with a random genome (:meth:`brains.base.Brain.random_genome`
+with ``rng = numpy.random.default_rng(S)``: a direct brain's ``initial_parameters(rng)``, a CPPN
+brain's random CPPN).
 ``--params FILE`` is a JSON list of floats (or an object with ``parameters`` or
-``best_parameters``, as ``tol learn --json`` prints); for a CPPN brain it is a CPPN genome JSON.
-A list of the wrong length exits with code 2 and one line.
+``best_parameters``, as ``tol learn --json`` prints), or a CPPN genome JSON for a CPPN brain; the
+brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length exits with
+code 2 and one line.
 
 The output (``--json``: one object on stdout) has body, brain, seed, seconds, displacement_m,
 speed_cm_s, fitness, reason, terms and wall_s (the episode's wall-clock time, s). The same
@@ -22,13 +24,17 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ecosystem.cli.arguments import positive_float, seed
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.parameters import read_json, read_parameter_vector
+
+if TYPE_CHECKING:
+    from brains.base import Brain, Candidate, Controller
+    from ecosystem.life.infancy_json import JsonValue
 
 BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat"
 
@@ -90,41 +96,35 @@ def _simulate(args: argparse.Namespace, plan: Any, controller: Any, brain_genome
         return run_episode(plan, controller, recording_settings(settings), recorder=recorder)
 
 
-def make_controller(brain: Any, params: Path | None, rng: np.random.Generator) -> tuple[Any, Any]:
-    """(controller, JSON-able brain genome) from ``--params`` or from the seed's ``rng``."""
-    if hasattr(brain, "controller_from_cppn"):
-        cppn = read_cppn(params, brain) if params is not None else brain.random_cppn(rng)
-        return brain.controller_from_cppn(cppn), cppn.to_dict()
+def make_controller(
+    brain: Brain, params: Path | None, rng: np.random.Generator
+) -> tuple[Controller, JsonValue]:
+    """(controller, JSON-able brain candidate) from ``--params`` or from the seed's ``rng``."""
+    from brains.base import BrainError
+    from ecosystem.life.infancy_json import candidate_to_json
+
     if params is None:
-        vector = np.asarray(brain.initial_parameters(rng), dtype=float)
+        candidate = brain.born_candidate(brain.random_genome(rng))
     else:
-        vector = read_parameters(params, brain.n_parameters, brain.name)
-    return brain.controller(vector), [float(v) for v in vector]
+        candidate = read_candidate(params)
+    try:
+        controller = brain.controller_for(candidate)
+    except BrainError as error:
+        raise UserError(f"--params {params}: {error}") from None
+    return controller, candidate_to_json(candidate)
 
 
-def read_parameters(path: Path, expected: int, brain_name: str) -> np.ndarray:
-    """A parameter vector of length ``expected`` from a ``--params`` file."""
-    vector = read_parameter_vector(path, "--params")
-    if vector.size != expected:
-        raise UserError(
-            f"--params {path}: brain {brain_name!r} for this body needs {expected} parameters, "
-            f"the file has {vector.size}"
-        )
-    return vector
-
-
-def read_cppn(path: Path, brain: Any) -> Any:
-    """A CPPN genome from JSON (bare, or wrapped as ``{"kind": "cppn", "cppn": {...}}``)."""
-    from genome.cppn import CppnGenome
+def read_candidate(path: Path) -> Candidate:
+    """A CPPN genome (bare, or wrapped as ``{"kind": "cppn", "cppn": {...}}``) or else a
+    parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`) from ``path``."""
+    from genome.cppn import CPPN_SCHEMA, CppnGenome
 
     data = read_json(path, "--params")
     if isinstance(data, dict) and data.get("kind") == "cppn":
         data = data.get("cppn")
-    if not isinstance(data, dict):
-        raise UserError(f"--params {path}: expected a CPPN genome JSON object")
-    cppn = CppnGenome.from_dict(data, source=str(path))
-    cppn.check_fits(brain.cppn_config)
-    return cppn
+    if isinstance(data, dict) and data.get("schema") == CPPN_SCHEMA:
+        return CppnGenome.from_dict(data, source=str(path))
+    return read_parameter_vector(path, "--params")
 
 
 def body_genome_data(spec: str) -> Any:
@@ -181,4 +181,4 @@ def print_report(report: dict[str, Any]) -> None:
     sys.stdout.write("\n".join(lines) + "\n")
 
 
-__all__ = ["add_arguments", "make_controller", "read_parameters", "run"]
+__all__ = ["add_arguments", "make_controller", "read_candidate", "run"]

@@ -13,7 +13,9 @@ Sections:
 * ``[body]`` the gene family and development limits of random and mutated bodies;
 * ``[brain]`` the brain (``brains.make_brain`` name and options) and its variation rates;
 * ``[infancy]`` the learner (``learners.make_learner`` name and options) and its budget;
-* ``[episode]`` the simulation of one evaluation (``ecosystem.sim.episode.EpisodeSettings``);
+* ``[episode]`` the simulation of one evaluation: the keys :data:`EPISODE_KEYS` of the
+  simulator's :class:`~ecosystem.sim.episode.EpisodeSettings`, which the section is (checked by
+  it), with 4-s episodes by default;
 * ``[recording]`` what goes into the run's .rrd;
 * ``[execution]`` where evaluations run. These keys never change results, so a run may be
   resumed with different ones; all other sections are the experiment's identity.
@@ -31,13 +33,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
+from ecosystem.sim.episode import EpisodeSettings
 from genome.errors import TolError
 
 Inheritance = Literal["darwinian", "baldwinian", "lamarckian"]
 INHERITANCE_MODES: tuple[str, ...] = get_args(Inheritance)
 Scheme = Literal["plus", "comma", "steady-state"]
 Death = Literal["worst", "oldest"]
-ExecutorKind = Literal["local", "dask"]
 
 OptionValue = bool | int | float | str | list[Any]
 
@@ -131,20 +133,18 @@ class InfancyConfig:
     options: dict[str, OptionValue] = field(default_factory=dict)
 
 
-@dataclass(frozen=True, kw_only=True)
-class EpisodeConfig:
-    """One evaluation episode (mapped onto ``EpisodeSettings``; see there for the meanings).
+EPISODE_KEYS: tuple[str, ...] = (
+    "seconds", "settle_s", "timestep_s", "steps_per_control", "fitness",
+)
+"""The :class:`~ecosystem.sim.episode.EpisodeSettings` fields an experiment file may set:
+``seconds`` of controlled motion after ``settle_s`` seconds of settling, physics at
+``timestep_s``, control every ``steps_per_control`` physics steps; fitness ``speed`` is the
+planar speed in cm/s."""
 
-    ``seconds`` of controlled motion after ``settle_s`` seconds of settling, physics at
-    ``timestep_s``, control every ``steps_per_control`` physics steps; fitness ``speed`` is the
-    planar speed in cm/s.
-    """
 
-    seconds: float = 4.0
-    settle_s: float = 1.0
-    timestep_s: float = 1.0 / 240.0
-    steps_per_control: int = 4
-    fitness: str = "speed"
+def default_episode() -> EpisodeSettings:
+    """The episodes of the default experiment: 4 s after 1 s of settling."""
+    return EpisodeSettings(seconds=4.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -159,9 +159,12 @@ class RecordingConfig:
 @dataclass(frozen=True, kw_only=True)
 class ExecutionConfig:
     """Where evaluations run: ``local`` process pool of ``workers`` processes or ``dask``
-    (``scheduler`` address ``tcp://HOST:PORT``; empty means a LocalCluster of ``workers``)."""
+    (``scheduler`` address ``tcp://HOST:PORT``; empty means a LocalCluster of ``workers``).
 
-    executor: ExecutorKind = "local"
+    The executor kinds are :data:`ecosystem.runs.executors.EXECUTOR_KINDS`, checked when the
+    executor is made (before a run starts)."""
+
+    executor: str = "local"
     workers: int = 2
     scheduler: str = ""
 
@@ -175,12 +178,15 @@ class EvolveConfig:
     body: BodyConfig = field(default_factory=BodyConfig)
     brain: BrainConfig = field(default_factory=BrainConfig)
     infancy: InfancyConfig = field(default_factory=InfancyConfig)
-    episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+    episode: EpisodeSettings = field(default_factory=default_episode)
     recording: RecordingConfig = field(default_factory=RecordingConfig)
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
 
 
-SECTIONS: dict[str, type] = {f.name: f.default_factory for f in dataclasses.fields(EvolveConfig)}  # type: ignore[misc]
+SECTIONS: dict[str, type] = {
+    f.name: typing.get_type_hints(EvolveConfig)[f.name] for f in dataclasses.fields(EvolveConfig)
+}
+"""Section name -> its dataclass."""
 RUNTIME_SECTIONS = frozenset({"execution", "recording"})
 """Sections that do not change results: they may differ when a run is resumed."""
 
@@ -223,9 +229,20 @@ def config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> EvolveC
     return config
 
 
+def section_keys(name: str) -> tuple[str, ...]:
+    """The keys section ``name`` has in an experiment file."""
+    return _keys(SECTIONS[name])
+
+
+def _keys(cls: type) -> tuple[str, ...]:
+    if cls is EpisodeSettings:
+        return EPISODE_KEYS
+    return tuple(f.name for f in dataclasses.fields(cls))
+
+
 def _section_from_dict(cls: type, name: str, table: Mapping[str, Any], source: str) -> Any:
     hints = typing.get_type_hints(cls)
-    known = {f.name for f in dataclasses.fields(cls)}
+    known = _keys(cls)
     values: dict[str, Any] = {}
     for key, value in table.items():
         if key not in known:
@@ -233,7 +250,12 @@ def _section_from_dict(cls: type, name: str, table: Mapping[str, Any], source: s
                 f"{source}: unknown key '{name}.{key}' (known: {', '.join(sorted(known))})"
             )
         values[key] = _check_type(value, hints[key], f"{name}.{key}", source)
-    return cls(**values)
+    if cls is not EpisodeSettings:
+        return cls(**values)
+    try:
+        return dataclasses.replace(default_episode(), **values)
+    except TolError as error:  # the simulator's own checks of the episode settings
+        raise ConfigError(f"{source}: section '{name}': {error}") from None
 
 
 def _check_type(value: Any, hint: Any, key: str, source: str) -> Any:
@@ -297,12 +319,8 @@ def validate(config: EvolveConfig, source: str = "<config>") -> None:
              r.mutation_sigma)
     i = config.infancy
     _require(i.evaluations >= 1, source, "infancy.evaluations", "must be at least 1", i.evaluations)
-    e = config.episode
+    e = config.episode  # EpisodeSettings checked the rest; an evaluation needs time to move
     _require(e.seconds > 0, source, "episode.seconds", "must be positive", e.seconds)
-    _require(e.settle_s >= 0, source, "episode.settle_s", "must be >= 0", e.settle_s)
-    _require(e.timestep_s > 0, source, "episode.timestep_s", "must be positive", e.timestep_s)
-    _require(e.steps_per_control >= 1, source, "episode.steps_per_control",
-             "must be at least 1", e.steps_per_control)
     x = config.execution
     _require(x.workers >= 1, source, "execution.workers", "must be at least 1", x.workers)
     _require(bool(config.experiment.name.strip()), source, "experiment.name",
@@ -320,16 +338,12 @@ def _require_probability(value: float, source: str, key: str) -> None:
     _require(0.0 <= value <= 1.0, source, key, "must be a probability in [0, 1]", value)
 
 
-def is_cppn_brain_name(name: str) -> bool:
-    """True for the brains whose genome is a CPPN (``cppn-cpg``, ``cppn-spline``, ``hyperneat``)."""
-    return name.startswith("cppn-") or name == "hyperneat"
-
-
 def check_components(config: EvolveConfig, source: str = "<config>") -> None:
     """Check the names of the body family, brain and learner, and that they go together.
 
-    CPPN brains (``cppn-*``, ``hyperneat``) learn with ``neat`` (their genome is the CPPN, which
-    Lamarckian inheritance passes on); direct brains learn with a vector learner.
+    The learner must propose the brain's genome kind (:attr:`brains.base.Brain.genome_kind`):
+    CPPN brains learn with ``neat`` (their genome is the CPPN, which Lamarckian inheritance passes
+    on); direct brains learn with a vector learner.
     """
     from brains import BRAIN_NAMES
     from genome.families import FAMILIES
@@ -344,36 +358,33 @@ def check_components(config: EvolveConfig, source: str = "<config>") -> None:
     if config.infancy.learner not in LEARNER_NAMES:
         raise ConfigError(f"{source}: key 'infancy.learner' must be one of "
                           f"{', '.join(LEARNER_NAMES)}, got {config.infancy.learner!r}")
-    cppn = is_cppn_brain_name(config.brain.name)
-    if cppn != (config.infancy.learner == "neat"):
-        wanted = "'neat'" if cppn else "a vector learner (not 'neat')"
-        raise ConfigError(
-            f"{source}: key 'infancy.learner' must be {wanted} for brain "
-            f"{config.brain.name!r}, got {config.infancy.learner!r}"
-        )
     _check_options(config, source)
 
 
 def _check_options(config: EvolveConfig, source: str) -> None:
-    """Try the brain and learner options on a reference body (gecko), naming the key."""
+    """Try the brain, the pairing and the learner options on a reference body (gecko)."""
     import numpy as np
 
     from bodies.library import reference_plan
     from brains import make_brain
-    from learners import make_learner
+    from learners import CPPN_LEARNERS, learner_genome_kind, make_learner
 
     try:
-        brain: Any = make_brain(config.brain.name, reference_plan("gecko"), **config.brain.options)
+        brain = make_brain(config.brain.name, reference_plan("gecko"), **config.brain.options)
     except (TolError, TypeError) as error:
         raise ConfigError(f"{source}: key 'brain.options': {error}") from None
+    kind = learner_genome_kind(config.infancy.learner)
+    if kind != brain.genome_kind:
+        cppn = " or ".join(repr(name) for name in CPPN_LEARNERS)
+        wanted = cppn if brain.genome_kind == "cppn" else f"a vector learner (not {cppn})"
+        raise ConfigError(
+            f"{source}: key 'infancy.learner' must be {wanted} for brain "
+            f"{config.brain.name!r}, got {config.infancy.learner!r}"
+        )
     rng = np.random.default_rng(0)
     try:
-        if config.infancy.learner == "neat":
-            make_learner("neat", cppn_config=brain.cppn_config, rng=rng, **config.infancy.options)
-        else:
-            x0 = brain.initial_parameters()
-            make_learner(config.infancy.learner, x0=x0, bounds=brain.bounds(), rng=rng,
-                         **config.infancy.options)
+        start = brain.learner_start(kind, None, rng)
+        make_learner(config.infancy.learner, rng=rng, **start.arguments(), **config.infancy.options)
     except (TolError, TypeError) as error:
         raise ConfigError(f"{source}: key 'infancy.options': {error}") from None
 
@@ -413,8 +424,8 @@ def parse_assignment(text: str) -> tuple[str, Any]:
 def config_to_dict(config: EvolveConfig) -> dict[str, dict[str, Any]]:
     """Nested plain dicts (TOML-able), sections in declaration order."""
     return {
-        f.name: {k: _plain(v) for k, v in dataclasses.asdict(getattr(config, f.name)).items()}
-        for f in dataclasses.fields(config)
+        name: {key: _plain(getattr(getattr(config, name), key)) for key in section_keys(name)}
+        for name in SECTIONS
     }
 
 
@@ -471,12 +482,12 @@ def _toml_value(value: Any) -> str:
 
 
 __all__ = [
+    "EPISODE_KEYS",
     "INHERITANCE_MODES",
     "RUNTIME_SECTIONS",
     "BodyConfig",
     "BrainConfig",
     "ConfigError",
-    "EpisodeConfig",
     "EvolveConfig",
     "ExecutionConfig",
     "ExperimentConfig",
@@ -488,12 +499,13 @@ __all__ = [
     "config_from_dict",
     "config_to_dict",
     "config_to_toml",
+    "default_episode",
     "experiment_identity",
     "identity_differences",
-    "is_cppn_brain_name",
     "load_config",
     "parse_assignment",
     "parse_config",
+    "section_keys",
     "validate",
     "with_overrides",
 ]

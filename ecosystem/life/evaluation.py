@@ -10,47 +10,27 @@ ran before (building a PyBullet world costs about 2 ms against about 1 s for a 3
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
-
-import numpy as np
 
 from bodies.plan import BodyPlan
-from brains.base import Controller
+from brains.base import Brain, Candidate, Controller
 from ecosystem.sim.episode import EpisodeSettings, Outcome, run_episode
 
 
 @dataclass(frozen=True, kw_only=True)
 class EvaluationTask:
-    """One episode to run: ``parameters`` is a vector for a direct brain, a CPPN genome for a
-    CPPN brain."""
+    """One episode to run: ``parameters`` is a candidate of ``brain`` (a parameter vector, or a
+    CPPN genome)."""
 
     plan: BodyPlan
-    brain: Any
-    parameters: Any
+    brain: Brain
+    parameters: Candidate
     episode: EpisodeSettings
 
 
-def make_controller(brain: Any, parameters: Any) -> Controller:
-    """A fresh controller of ``brain`` for ``parameters`` (a CPPN brain expresses a CPPN genome).
-
-    A spline brain takes vectors of any whole number of control points per joint (RL PoWER grows
-    the splines during learning, see :mod:`learners.power`): the spec is resized to match.
-    """
-    if hasattr(brain, "controller_from_cppn"):
-        controller: Controller = brain.controller_from_cppn(parameters)
-        return controller
-    vector = np.asarray(parameters, dtype=float).reshape(-1)
-    return sized_brain(brain, vector.size).controller(vector)
-
-
-def sized_brain(brain: Any, n_parameters: int) -> Any:
-    """``brain``, or for a spline brain the same brain with ``n_parameters`` values in all."""
-    if n_parameters == brain.n_parameters or not hasattr(brain, "with_points"):
-        return brain
-    n_joints = brain.topology.n_joints
-    if n_joints == 0 or n_parameters % n_joints:
-        return brain  # its controller() raises the BrainError naming the expected length
-    return brain.with_points(n_parameters // n_joints)
+def make_controller(brain: Brain, parameters: Candidate) -> Controller:
+    """A fresh controller of ``brain`` for the candidate ``parameters``
+    (:meth:`brains.base.Brain.controller_for`)."""
+    return brain.controller_for(parameters)
 
 
 def evaluate(task: EvaluationTask) -> Outcome:
@@ -59,4 +39,4 @@ def evaluate(task: EvaluationTask) -> Outcome:
     return run_episode(task.plan, controller, task.episode)
 
 
-__all__ = ["EvaluationTask", "evaluate", "make_controller", "sized_brain"]
+__all__ = ["EvaluationTask", "evaluate", "make_controller"]

@@ -22,25 +22,20 @@ bodies) are not failures of the life: the simulator gives them fitness 0 with th
 
 from __future__ import annotations
 
-import json
 import time
 from concurrent.futures import Executor
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import Any
 
 import numpy as np
 
-from ecosystem.experiment.config import (
-    BrainConfig,
-    EpisodeConfig,
-    InfancyConfig,
-    Inheritance,
-    is_cppn_brain_name,
-)
+from bodies.plan import BodyPlan
+from brains.base import Brain, Candidate
+from ecosystem.experiment.config import BrainConfig, InfancyConfig, Inheritance
 from ecosystem.experiment.store import IndividualRow
+from ecosystem.sim.episode import EpisodeSettings
+from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
 from genome.errors import TolError
-from genome.vector import VectorGenome, vector_from_dict, vector_to_dict
 
 
 class Stream(IntEnum):
@@ -85,66 +80,31 @@ class LifeSettings:
     inheritance: Inheritance
     brain: BrainConfig
     infancy: InfancyConfig
-    episode: EpisodeConfig
-
-
-# ----------------------------------------------------------------------- brain genomes
-
-BrainGenome = Any
-"""A :class:`genome.vector.VectorGenome` (direct brains) or a :class:`genome.cppn.CppnGenome`."""
-
-
-def brain_to_json(genome: BrainGenome) -> str:
-    """JSON text of a brain genome (``"kind": "vector"`` or ``"kind": "cppn"``)."""
-    if isinstance(genome, VectorGenome):
-        return json.dumps(vector_to_dict(genome))
-    return json.dumps({"kind": "cppn", "cppn": genome.to_dict()})
-
-
-def brain_from_json(text: str, source: str = "<brain genome>") -> BrainGenome:
-    from genome.errors import GenomeError
-
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        raise GenomeError(f"{source}: not valid JSON ({error})") from None
-    if isinstance(data, dict) and data.get("kind") == "cppn":
-        from genome.cppn import CppnGenome
-
-        return CppnGenome.from_dict(data.get("cppn") or {}, source=source)
-    return vector_from_dict(data, source)
+    episode: EpisodeSettings
 
 
 # ----------------------------------------------------------------------- the life
 
 
-def episode_settings(config: EpisodeConfig) -> Any:
-    """The simulator's ``EpisodeSettings`` for an episode config."""
-    from ecosystem.sim.episode import EpisodeSettings
+def episode_settings(episode: EpisodeSettings) -> EpisodeSettings:
+    """The settings of a run's episodes: the config's ``[episode]`` section already is them.
 
-    return EpisodeSettings(
-        seconds=config.seconds,
-        settle_s=config.settle_s,
-        timestep_s=config.timestep_s,
-        steps_per_control=config.steps_per_control,
-        fitness=config.fitness,
-    )
+    Kept for :mod:`ecosystem.runs.run_recording`, which still calls it; use the section itself.
+    """
+    return episode
 
 
 @dataclass(frozen=True, kw_only=True)
 class Embodiment:
     """A developed individual: its body plan, its brain, and its born brain genome."""
 
-    plan: Any
-    brain: Any
+    plan: BodyPlan
+    brain: Brain
     born: BrainGenome
 
-    def born_parameters(self) -> Any:
-        """What the born brain evaluates: a parameter vector, or the CPPN genome itself."""
-        if isinstance(self.born, VectorGenome):
-            names = self.brain.parameter_names()
-            return self.born.express(names, self.brain.initial_parameters())
-        return self.born
+    def born_parameters(self) -> Candidate:
+        """What the born brain evaluates (:meth:`brains.base.Brain.born_candidate`)."""
+        return self.brain.born_candidate(self.born)
 
 
 class EmbodimentError(TolError):
@@ -164,7 +124,7 @@ def embody(body_json: str, brain_json: str, brain: BrainConfig) -> Embodiment:
         raise EmbodimentError(f"develop: {error}") from error
     try:
         spec = make_brain(brain.name, plan, **brain.options)
-        born = brain_from_json(brain_json)
+        born = brain_genome_from_json(brain_json)
     except TolError as error:  # BrainError, GenomeError
         raise EmbodimentError(f"brain: {error}") from error
     return Embodiment(plan=plan, brain=spec, born=born)
@@ -184,20 +144,14 @@ def live(
         return _failed(conception, str(error), started)
     descriptors = describe(body.plan)
     try:
-        if settings.inheritance == "darwinian" or _parameter_count(body) == 0:
+        if settings.inheritance == "darwinian" or body.brain.n_parameters == 0:
             return _evaluated_as_born(conception, body, settings, descriptors, started)
         return _learned(conception, body, settings, descriptors, started, executor)
     except TolError as error:  # SimError, BrainError, LearnerError: this body's life failed
         return _failed(conception, f"life: {type(error).__name__}: {error}", started, descriptors)
 
 
-def _parameter_count(body: Embodiment) -> int:
-    if isinstance(body.born, VectorGenome):
-        return int(body.brain.n_parameters)
-    return len(body.plan.active_joints)
-
-
-def describe(plan: Any) -> dict[str, float]:
+def describe(plan: BodyPlan) -> dict[str, float]:
     """Body descriptors stored with the individual (counts, mass in kg)."""
     return {
         "modules": float(len(plan.modules)),
@@ -220,7 +174,7 @@ def _evaluated_as_born(
         plan=body.plan,
         brain=body.brain,
         parameters=body.born_parameters(),
-        episode=episode_settings(settings.episode),
+        episode=settings.episode,
     )
     outcome = evaluate(task)
     fitness = float(outcome.fitness)
@@ -246,26 +200,36 @@ def _learned(
     executor: Executor | None,
 ) -> IndividualRow:
     from ecosystem.life.infancy import learn
+    from ecosystem.life.learner_setup import make_infancy_learner
 
-    initial = body.born_parameters()
     try:
-        learner = make_infancy_learner(body, initial, settings, conception)
+        setup = make_infancy_learner(
+            settings.infancy.learner,
+            body.brain,
+            rng=rng_for(settings.root_seed, conception.generation, conception.slot, Stream.LEARNER),
+            start_rng=rng_for(
+                settings.root_seed, conception.generation, conception.slot, Stream.BRAIN_INIT
+            ),
+            x0=body.born_parameters(),
+            options=settings.infancy.options,
+            evaluations=settings.infancy.evaluations,
+        )
     except TolError as error:
         return _failed(conception, f"learner: {error}", started, descriptors)
     result = learn(
         body.plan,
-        body.brain,
-        learner,
+        setup.brain,
+        setup.learner,
         evaluations=settings.infancy.evaluations,
-        episode=episode_settings(settings.episode),
+        episode=settings.episode,
         executor=executor,
-        initial=initial,
+        initial=setup.initial,
     )
-    learned = learned_genome(body, result.best_parameters)
+    learned = setup.brain.learned_genome(result.best_parameters)
     outcome = result.best_outcome
     return _row(
         conception,
-        learned_brain=brain_to_json(learned),
+        learned_brain=brain_genome_to_json(learned),
         fitness=float(result.best_fitness),
         initial_fitness=float(result.initial_fitness),
         curve=tuple(float(v) for v in result.curve),
@@ -274,42 +238,6 @@ def _learned(
         descriptors=descriptors,
         terms={k: float(v) for k, v in outcome.terms.items()} if outcome is not None else {},
     )
-
-
-def make_infancy_learner(
-    body: Embodiment, initial: Any, settings: LifeSettings, conception: Conception
-) -> Any:
-    """The configured learner, started from the born brain, on the individual's LEARNER stream.
-
-    Its options are infancy's tuned defaults for the (learner, brain) pair, overridden by
-    ``infancy.options``.
-    """
-    from ecosystem.life.infancy import default_options
-    from learners import make_learner
-
-    rng = rng_for(settings.root_seed, conception.generation, conception.slot, Stream.LEARNER)
-    options = {
-        **default_options(settings.infancy.learner, settings.brain.name),
-        **settings.infancy.options,
-    }
-    if isinstance(body.born, VectorGenome):
-        return make_learner(
-            settings.infancy.learner, x0=initial, bounds=body.brain.bounds(), rng=rng, **options
-        )
-    return make_learner(
-        settings.infancy.learner,
-        rng=rng,
-        cppn_config=body.brain.cppn_config,
-        seed_genome=initial,
-        **options,
-    )
-
-
-def learned_genome(body: Embodiment, best_parameters: Any) -> BrainGenome:
-    """The learned brain as a genome: named values for a direct brain, the CPPN for a CPPN one."""
-    if isinstance(body.born, VectorGenome):
-        return VectorGenome.from_arrays(body.brain.parameter_names(), best_parameters)
-    return best_parameters
 
 
 def _failed(
@@ -331,7 +259,18 @@ def _failed(
     )
 
 
-def _row(conception: Conception, **life: Any) -> IndividualRow:
+def _row(
+    conception: Conception,
+    *,
+    learned_brain: str,
+    fitness: float,
+    initial_fitness: float,
+    curve: tuple[float, ...],
+    reason: str,
+    wall_s: float,
+    descriptors: dict[str, float],
+    terms: dict[str, float],
+) -> IndividualRow:
     return IndividualRow(
         id=conception.id,
         generation=conception.generation,
@@ -341,26 +280,27 @@ def _row(conception: Conception, **life: Any) -> IndividualRow:
         finished_at=time.time(),
         body_genome=conception.body_json,
         brain_genome=conception.brain_json,
-        evaluations=len(life["curve"]),
-        **life,
+        evaluations=len(curve),
+        learned_brain=learned_brain,
+        fitness=fitness,
+        initial_fitness=initial_fitness,
+        curve=curve,
+        reason=reason,
+        wall_s=wall_s,
+        descriptors=descriptors,
+        terms=terms,
     )
 
 
 __all__ = [
-    "BrainGenome",
     "Conception",
     "Embodiment",
     "EmbodimentError",
     "LifeSettings",
     "Stream",
-    "brain_from_json",
-    "brain_to_json",
     "describe",
     "embody",
     "episode_settings",
-    "is_cppn_brain_name",
-    "learned_genome",
     "live",
-    "make_infancy_learner",
     "rng_for",
 ]

@@ -8,15 +8,12 @@ winner is the fittest entrant; ties go to the older (smaller id).
 
 Its **body genome** is ``crossover_body(a, b)`` with probability ``body.crossover_probability``
 (else a copy of ``a``'s), then one ``mutate_body``. Its **brain genome** starts from what the
-parents pass on under the inheritance mode (:mod:`ecosystem.life.inheritance`):
-
-* direct brains: uniform crossover by parameter name with probability
-  ``brain.crossover_probability`` (else ``a``'s), expressed on the child's body by name (unmatched
-  joints get fresh initial values), then Gaussian mutation of each parameter with probability
-  ``brain.mutation_rate`` and standard deviation ``brain.mutation_sigma`` times the parameter's
-  bound range, clipped into the bounds;
-* CPPN brains: ``crossover_cppn`` with probability ``brain.crossover_probability``, then
-  ``mutate_cppn`` with probability ``brain.mutation_rate``.
+parents pass on under the inheritance mode (:mod:`ecosystem.life.inheritance`); the child's brain
+varies it (:meth:`brains.base.Brain.child_genome`, with the ``[brain]`` rates): direct brains
+cross by parameter name, express on the child's body and mutate each parameter
+(:mod:`brains.direct`); CPPN brains cross and mutate the CPPN (:mod:`brains.cppn_mapping`). A
+child whose body has no brain gets the brain's bodiless rules (:meth:`brains.base.Brain.bodiless`,
+the brain made for the gecko standing in for the body it lacks).
 
 All draws come from the child's CONCEPTION stream (fresh brain values from its BRAIN_INIT stream),
 so a conception depends only on the seed, the child's place and its candidate parents.
@@ -27,23 +24,18 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
 
 import numpy as np
 
+from brains.base import Brain, GenomeRules, GenomeVariation
 from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import IndividualRow
-from ecosystem.life.individual import (
-    Conception,
-    Stream,
-    brain_from_json,
-    brain_to_json,
-    is_cppn_brain_name,
-    rng_for,
-)
-from ecosystem.life.inheritance import express_on, inherited_brain_json
+from ecosystem.life.individual import Conception, Stream, rng_for
+from ecosystem.life.inheritance import inherited_brain_json
+from genome.body import BodyGenome, BodyLimits
+from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
 from genome.errors import TolError
-from genome.vector import VectorGenome, crossover_vector, mutate_vector
 
 RANDOM_BODY_ATTEMPTS = 100
 """Random bodies drawn at most for one initial individual (see ``Breeder.conceive_random``)."""
@@ -81,9 +73,7 @@ class Breeder:
     def seed(self) -> int:
         return self.config.experiment.seed
 
-    def body_limits(self) -> Any:
-        from genome.body import BodyLimits
-
+    def body_limits(self) -> BodyLimits:
         return BodyLimits(
             max_modules=self.config.body.max_modules, max_depth=self.config.body.max_depth
         )
@@ -113,7 +103,7 @@ class Breeder:
             parents=(),
             born_at=time.time(),
             body_json=body_to_json(body),
-            brain_json=brain_to_json(brain),
+            brain_json=brain_genome_to_json(brain),
         )
 
     def conceive_child(
@@ -139,12 +129,14 @@ class Breeder:
             parents=(a.id, b.id),
             born_at=time.time(),
             body_json=body_to_json(body),
-            brain_json=brain_to_json(brain),
+            brain_json=brain_genome_to_json(brain),
         )
 
     # ------------------------------------------------------------------ bodies
 
-    def _child_body(self, a: IndividualRow, b: IndividualRow, rng: np.random.Generator) -> Any:
+    def _child_body(
+        self, a: IndividualRow, b: IndividualRow, rng: np.random.Generator
+    ) -> BodyGenome:
         from genome.serialize import body_from_json
         from genome.variation import crossover_body, mutate_body
 
@@ -157,8 +149,8 @@ class Breeder:
             body = body_a
         return mutate_body(body, rng, limits)
 
-    def _brain_for(self, body: Any) -> Any | None:
-        """The child's brain spec, or None when its body does not develop or has no brain."""
+    def _brain_for(self, body: BodyGenome) -> Brain | None:
+        """The child's brain, or None when its body does not develop or has no brain."""
         from bodies.develop import develop
         from brains import make_brain
 
@@ -170,70 +162,46 @@ class Breeder:
 
     # ------------------------------------------------------------------ brains
 
-    def _fresh_brain(self, body: Any, rng: np.random.Generator) -> Any:
-        spec = self._brain_for(body)
-        if is_cppn_brain_name(self.config.brain.name):
-            from genome.cppn import random_cppn
+    def _rules_for(self, body: BodyGenome) -> GenomeRules:
+        """The genome rules of the child's brain, or the bodiless ones when it has none."""
+        brain = self._brain_for(body)
+        return brain if brain is not None else self._reference_brain.bodiless()
 
-            return random_cppn(self._cppn_config(spec), rng)
-        if spec is None:
-            return VectorGenome(names=(), values=())
-        return VectorGenome.from_arrays(spec.parameter_names(), spec.initial_parameters(rng))
-
-    def _cppn_config(self, spec: Any | None) -> Any:
-        """The CPPN config of the brain (it does not depend on the body; gecko stands in when
-        the child's body has no brain)."""
-        if spec is not None:
-            return spec.cppn_config
+    @cached_property
+    def _reference_brain(self) -> Brain:
+        """The configured brain made for the gecko (for children whose body has no brain)."""
         from bodies.library import reference_plan
         from brains import make_brain
 
-        reference: Any = make_brain(self.config.brain.name, reference_plan("gecko"),
-                                    **self.config.brain.options)
-        return reference.cppn_config
+        return make_brain(
+            self.config.brain.name, reference_plan("gecko"), **self.config.brain.options
+        )
+
+    def _fresh_brain(self, body: BodyGenome, rng: np.random.Generator) -> BrainGenome:
+        return self._rules_for(body).random_genome(rng)
 
     def _child_brain(
         self,
         a: IndividualRow,
         b: IndividualRow,
-        body: Any,
+        body: BodyGenome,
         rng: np.random.Generator,
         init_rng: np.random.Generator,
-    ) -> Any:
+    ) -> BrainGenome:
         mode = self.config.experiment.inheritance
-        brain_a = brain_from_json(inherited_brain_json(a, mode), f"individual {a.id} brain")
-        brain_b = brain_from_json(inherited_brain_json(b, mode), f"individual {b.id} brain")
-        spec = self._brain_for(body)
-        crossing = rng.random() < self.config.brain.crossover_probability
-        if is_cppn_brain_name(self.config.brain.name):
-            return self._child_cppn(brain_a, brain_b, spec, crossing, rng)
-        genome = crossover_vector(brain_a, brain_b, rng) if crossing else brain_a
-        if spec is None:
-            return genome
-        return self._mutated_vector(express_on(genome, spec, init_rng), spec, rng)
+        source_a, source_b = f"individual {a.id} brain", f"individual {b.id} brain"
+        brain_a = brain_genome_from_json(inherited_brain_json(a, mode), source_a)
+        brain_b = brain_genome_from_json(inherited_brain_json(b, mode), source_b)
+        return self._rules_for(body).child_genome(brain_a, brain_b, rng, init_rng, self._variation)
 
-    def _mutated_vector(
-        self, genome: VectorGenome, spec: Any, rng: np.random.Generator
-    ) -> VectorGenome:
-        low, high = (np.asarray(v, dtype=float) for v in spec.bounds())
-        names = genome.names
-        sigma = {n: self.config.brain.mutation_sigma * float(high[i] - low[i])
-                 for i, n in enumerate(names)}
-        bounds = {n: (float(low[i]), float(high[i])) for i, n in enumerate(names)}
-        return mutate_vector(
-            genome, rng, sigma=sigma, rate=self.config.brain.mutation_rate, bounds=bounds
+    @property
+    def _variation(self) -> GenomeVariation:
+        brain = self.config.brain
+        return GenomeVariation(
+            crossover_probability=brain.crossover_probability,
+            mutation_rate=brain.mutation_rate,
+            mutation_sigma=brain.mutation_sigma,
         )
-
-    def _child_cppn(
-        self, a: Any, b: Any, spec: Any | None, crossing: bool, rng: np.random.Generator
-    ) -> Any:
-        from genome.cppn import crossover_cppn, mutate_cppn
-
-        config = self._cppn_config(spec)
-        child = crossover_cppn(a, b, config, rng) if crossing else a
-        if rng.random() < self.config.brain.mutation_rate:
-            child = mutate_cppn(child, config, rng)
-        return child
 
 
 __all__ = ["Breeder", "select_parents", "tournament"]

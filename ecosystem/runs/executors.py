@@ -15,9 +15,10 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   ``retries=retries``; the scheduler itself reschedules the tasks of a worker that dies. Closing
   the executor closes the client and the cluster it started.
 
-Both are context managers (``with make_executor(...) as executor:``). Results never depend on the
-executor or on the number of workers, provided the submitted functions are deterministic (they are
-in this project: every random draw comes from an explicit seed).
+Both are context managers (``with make_executor(...) as executor:``). :func:`open_executor` is
+what the commands use: the same, except that one local worker means this process (``None``).
+Results never depend on the executor or on the number of workers, provided the submitted functions
+are deterministic (they are in this project: every random draw comes from an explicit seed).
 
 Running on a cluster: start a scheduler on one machine (``dask scheduler``, it prints its address,
 e.g. ``tcp://10.0.0.5:8786``), then workers on the others (``dask worker tcp://10.0.0.5:8786
@@ -36,6 +37,7 @@ import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -91,6 +93,22 @@ def make_executor(
     if scheduler is not None and workers is not None:
         raise ExecutorError("give either a Dask scheduler address or a number of workers, not both")
     return DaskExecutor(scheduler=scheduler, workers=workers, retries=retries)
+
+
+def open_executor(
+    kind: str = "local", *, workers: int | None = None, scheduler: str | None = None
+) -> AbstractContextManager[Executor | None]:
+    """The executor of a command's settings, as a context manager giving an Executor or None.
+
+    One local worker without a scheduler runs in this process (None); otherwise
+    :func:`make_executor`. ExecutorError for a bad request or an unreachable Dask scheduler.
+    """
+    if kind == "local" and workers == 1 and scheduler is None:
+        return nullcontext(None)
+    try:
+        return make_executor(kind, workers=workers, scheduler=scheduler)
+    except (OSError, TimeoutError) as error:
+        raise ExecutorError(f"cannot reach the Dask scheduler {scheduler}: {error}") from None
 
 
 @dataclass(kw_only=True)
@@ -272,5 +290,6 @@ __all__ = [
     "RetryingProcessPool",
     "default_workers",
     "make_executor",
+    "open_executor",
     "safe_start_method",
 ]

@@ -32,7 +32,8 @@ def _brain(name: str, plan: BodyPlan, **options) -> CppnBrain:  # type: ignore[n
 
 def _grown_cppn(brain: CppnBrain, seed: int) -> CppnGenome:
     rng = np.random.default_rng(seed)
-    cppn = brain.random_cppn(rng)
+    cppn = brain.random_genome(rng)
+    assert isinstance(cppn, CppnGenome)
     for _ in range(15):
         cppn = mutate_cppn(cppn, brain.cppn_config, rng)
     return cppn
@@ -65,7 +66,7 @@ def test_one_cppn_makes_valid_brains_for_gecko_spider_and_100_random_bodies(name
         named = {n.split("/")[0] for n in brain.parameter_names()}
         assert {j.name for j in plan.active_joints} <= named  # every hinge gets parameters
     n = len(bodies[0].active_joints)
-    controller = _brain(name, bodies[0]).controller_from_cppn(cppn)
+    controller = _brain(name, bodies[0]).controller_for(cppn)
     sensors = Sensors(time_s=0, joint_angles_rad=np.zeros(n), joint_velocities_rad_s=np.zeros(n))
     targets = np.array([controller.control(1 / 60, sensors) for _ in range(300)])
     assert np.all(np.isfinite(targets))
@@ -93,7 +94,7 @@ def test_cppn_outputs_map_affinely_onto_bounds(name: str) -> None:
 def test_zero_cppn_spline_and_hyperneat_hold_rest() -> None:
     for name in ("cppn-spline", "hyperneat"):
         brain = _brain(name, gecko_like())
-        controller = brain.controller_from_cppn(_constant_cppn(brain.cppn_config, 0.0))
+        controller = brain.controller_for(_constant_cppn(brain.cppn_config, 0.0))
         sensors = Sensors(
             time_s=0, joint_angles_rad=np.zeros(6), joint_velocities_rad_s=np.zeros(6)
         )

@@ -15,6 +15,7 @@ from bodies.plan import BodyPlan
 from brains import BRAIN_NAMES, brain_options, make_brain, map_parameters
 from brains.base import BrainError, BrainSpec, Controller, Sensors
 from brains.cppn_mapping import CppnBrain
+from genome.cppn import CppnGenome
 
 
 def _sensors(n: int, angle: float = 0.0) -> Sensors:
@@ -146,5 +147,6 @@ def test_specs_pickle_for_worker_processes(name: str) -> None:
             a.control(1 / 60, _sensors(6)), b.control(1 / 60, _sensors(6))
         )
     if isinstance(spec, CppnBrain):
-        cppn = spec.random_cppn(np.random.default_rng(0))
+        cppn = spec.random_genome(np.random.default_rng(0))
+        assert isinstance(cppn, CppnGenome)
         np.testing.assert_array_equal(spec.express(cppn), copy.express(cppn))

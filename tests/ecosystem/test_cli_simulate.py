@@ -13,6 +13,7 @@ import pytest
 from bodies.library import reference_plan
 from brains import CppnBrain, make_brain
 from ecosystem.cli.main import main
+from genome.cppn import CppnGenome
 
 REQUIRED = {"body", "brain", "seconds", "displacement_m", "speed_cm_s", "fitness", "wall_s",
             "reason", "terms"}
@@ -60,7 +61,8 @@ def test_cppn_brain_from_seed_and_from_genome_file(
 ) -> None:
     brain = make_brain("cppn-cpg", reference_plan("spider"))
     assert isinstance(brain, CppnBrain)
-    cppn = brain.random_cppn(np.random.default_rng(2))
+    cppn = brain.random_genome(np.random.default_rng(2))
+    assert isinstance(cppn, CppnGenome)
     genome = tmp_path / "cppn.json"
     genome.write_text(cppn.to_json())
     args = ("spider", "--brain", "cppn-cpg", "--seconds", "1", "--json")
@@ -104,7 +106,7 @@ def test_wrong_parameter_count_is_one_line_and_exit_2(
     code, stdout, stderr = simulate(capsys, "gecko", "--brain", "cpg", "--params", str(params))
     assert code == 2 and stdout == ""
     assert stderr.count("\n") == 1
-    assert "short.json" in stderr and "the file has 2" in stderr
+    assert "short.json" in stderr and "expects 49 parameters, got 2" in stderr
     params.write_text("[0.1, 0.2")
     code, stdout, stderr = simulate(capsys, "gecko", "--brain", "cpg", "--params", str(params))
     assert code == 2 and stdout == "" and stderr.count("\n") == 1

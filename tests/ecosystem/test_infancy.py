@@ -8,7 +8,9 @@ import pytest
 
 from bodies.library import reference_plan
 from brains import make_brain
-from ecosystem.life.infancy import InfancyCheckpoint, learn, prepare_infancy
+from ecosystem.life.infancy import learn
+from ecosystem.life.learner_setup import prepare_infancy
+from ecosystem.life.learning import InfancyCheckpoint
 from ecosystem.sim.episode import EpisodeSettings
 
 EPISODE = EpisodeSettings(seconds=2.0)

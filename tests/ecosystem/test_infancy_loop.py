@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ecosystem.life.infancy import InfancyCheckpoint, run_learning, same_candidate
+from ecosystem.life.learning import InfancyCheckpoint, run_learning, same_candidate
 from learners.base import Best, LearnerError
 
 

@@ -7,17 +7,20 @@ import dataclasses
 import numpy as np
 import pytest
 
+from brains.direct import DirectBrain
 from ecosystem.experiment.config import ConfigError
 from ecosystem.experiment.store import IndividualRow
-from ecosystem.life.inheritance import check_mode, express_on, inherited_brain_json
+from ecosystem.life.inheritance import check_mode, inherited_brain_json
+from genome.brain_genome import brain_genome_from_json as brain_from_json
+from genome.brain_genome import brain_genome_to_json as brain_to_json
 from genome.vector import VectorGenome
 
 
 @dataclasses.dataclass(frozen=True)
-class FakeSpec:
+class FakeSpec(DirectBrain):
     """A direct brain on joints '0' and '2' (amplitude in [0, 1], phase in [-3, 3])."""
 
-    name: str = "fake"
+    brain_name: str = "fake"
 
     def parameter_names(self) -> tuple[str, ...]:
         return ("0/amplitude", "0/phase", "2/amplitude", "2/phase")
@@ -32,7 +35,7 @@ class FakeSpec:
 
 def test_matched_joints_keep_the_inherited_values_and_new_joints_start_fresh() -> None:
     parent = VectorGenome.from_arrays(["0/amplitude", "0/phase", "1/amplitude"], [0.9, 5.0, 0.2])
-    child = express_on(parent, FakeSpec(), np.random.default_rng(0))
+    child = FakeSpec().express_genome(parent, np.random.default_rng(0))
     assert child.names == FakeSpec().parameter_names()
     values = child.as_dict()
     assert values["0/amplitude"] == 0.9
@@ -79,7 +82,6 @@ def parent_row(born_json: str, learned_json: str, body_json: str) -> IndividualR
 def direct_parent(seed: int) -> IndividualRow:
     from bodies.develop import develop
     from brains import make_brain
-    from ecosystem.life.individual import brain_to_json
     from genome.body import BodyLimits, random_body
     from genome.serialize import body_to_json
 
@@ -99,18 +101,21 @@ def direct_parent(seed: int) -> IndividualRow:
 
 @pytest.mark.parametrize("mode", ["lamarckian", "baldwinian"])
 def test_direct_brain_child_inherits_learned_or_born_values_by_joint_name(mode: str) -> None:
-    from ecosystem.life.individual import brain_from_json
     from ecosystem.life.reproduction import Breeder
 
     parent = direct_parent(seed=4)
     breeder = Breeder(config=evolve_config("cpg", "es", mode))
-    expected = brain_from_json(parent.learned_brain if mode == "lamarckian"
-                               else parent.brain_genome).as_dict()
+    expected_genome = brain_from_json(parent.learned_brain if mode == "lamarckian"
+                                      else parent.brain_genome)
+    assert isinstance(expected_genome, VectorGenome)
+    expected = expected_genome.as_dict()
     matched_on_other_bodies = 0
     for slot in range(4):
         child = breeder.conceive_child([parent], individual_id=2 + slot, generation=1, slot=slot)
         assert child.parents == (parent.id, parent.id)
-        genome = brain_from_json(child.brain_json).as_dict()
+        child_genome = brain_from_json(child.brain_json)
+        assert isinstance(child_genome, VectorGenome)
+        genome = child_genome.as_dict()
         shared = set(genome) & set(expected)
         assert all(genome[name] == expected[name] for name in shared)
         if child.body_json != parent.body_genome:  # a mutated body: mapped by joint name
@@ -121,13 +126,14 @@ def test_direct_brain_child_inherits_learned_or_born_values_by_joint_name(mode: 
 @pytest.mark.parametrize("mode", ["lamarckian", "baldwinian"])
 def test_cppn_child_inherits_the_learned_or_born_cppn(mode: str) -> None:
     from bodies.library import reference_genome, reference_plan
-    from brains import make_brain
-    from ecosystem.life.individual import brain_from_json, brain_to_json
+    from brains import CppnBrain, make_brain
     from ecosystem.life.reproduction import Breeder
     from genome.cppn import mutate_cppn, random_cppn
     from genome.serialize import body_to_json
 
-    config = make_brain("cppn-cpg", reference_plan("spider")).cppn_config  # type: ignore[attr-defined]
+    brain = make_brain("cppn-cpg", reference_plan("spider"))
+    assert isinstance(brain, CppnBrain)
+    config = brain.cppn_config
     rng = np.random.default_rng(2)
     born = random_cppn(config, rng)
     learned = mutate_cppn(mutate_cppn(born, config, rng), config, rng)

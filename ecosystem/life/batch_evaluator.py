@@ -1,0 +1,104 @@
+"""The batch evaluator of an infancy: one episode per candidate, in parallel, results in order.
+
+:class:`ExecutorBatchEvaluator` is the :data:`~ecosystem.life.learning.BatchEvaluator` that
+:func:`ecosystem.life.infancy.learn` hands the learning loop: it ships every candidate of a batch
+as an :class:`~ecosystem.life.evaluation.EvaluationTask` to an executor and reports progress after
+each finished episode.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, Future, as_completed
+from dataclasses import dataclass
+
+from bodies.plan import BodyPlan
+from brains.base import Brain, Candidate
+from ecosystem.life.evaluation import EvaluationTask, evaluate
+from ecosystem.sim.episode import EpisodeSettings, Outcome
+
+
+@dataclass(frozen=True, kw_only=True)
+class LearningProgress:
+    """What a progress display needs after each finished evaluation."""
+
+    evaluations_done: int
+    evaluations_total: int
+    best_fitness: float
+    """Best fitness among the evaluations finished so far (``-inf`` before the first)."""
+
+
+ProgressCallback = Callable[[LearningProgress], None]
+
+
+class ExecutorBatchEvaluator:
+    """Evaluates a batch of candidates as episodes, in parallel through an executor.
+
+    Results come back in the candidates' order whatever the order in which workers finish.
+    With ``executor=None`` the episodes run one after the other in this process. ``progress``
+    is called after every finished episode. The outcome of the best episode so far (first wins
+    ties, like :func:`run_learning`) is kept in :attr:`best_outcome`.
+    """
+
+    def __init__(
+        self,
+        plan: BodyPlan,
+        brain: Brain,
+        episode: EpisodeSettings,
+        *,
+        executor: Executor | None = None,
+        progress: ProgressCallback | None = None,
+        total: int,
+        done: int = 0,
+        best_fitness: float = float("-inf"),
+    ) -> None:
+        self.plan, self.brain, self.episode = plan, brain, episode
+        self.executor = executor
+        self.progress = progress
+        self.total = total
+        self.done = done
+        self.best_fitness_seen = best_fitness
+        self.best_outcome: Outcome | None = None
+        self._best_outcome_fitness = best_fitness
+
+    def __call__(self, candidates: Sequence[Candidate]) -> list[float]:
+        tasks = [
+            EvaluationTask(plan=self.plan, brain=self.brain, parameters=c, episode=self.episode)
+            for c in candidates
+        ]
+        if self.executor is None:
+            outcomes: list[Outcome] = []
+            for task in tasks:
+                outcomes.append(evaluate(task))
+                self._tick(outcomes[-1].fitness)
+        else:
+            futures = [self.executor.submit(evaluate, task) for task in tasks]
+            outcomes = self._collect(futures)
+        self._keep_best(outcomes)
+        return [float(o.fitness) for o in outcomes]
+
+    def _collect(self, futures: list[Future[Outcome]]) -> list[Outcome]:
+        for future in as_completed(futures):
+            self._tick(future.result().fitness)
+        return [future.result() for future in futures]
+
+    def _tick(self, fitness: float) -> None:
+        self.done += 1
+        self.best_fitness_seen = max(self.best_fitness_seen, float(fitness))
+        if self.progress is not None:
+            self.progress(
+                LearningProgress(
+                    evaluations_done=self.done,
+                    evaluations_total=self.total,
+                    best_fitness=self.best_fitness_seen,
+                )
+            )
+
+    def _keep_best(self, outcomes: Sequence[Outcome]) -> None:
+        for outcome in outcomes:
+            first = self.best_outcome is None and self._best_outcome_fitness == float("-inf")
+            if first or outcome.fitness > self._best_outcome_fitness:
+                self.best_outcome, self._best_outcome_fitness = outcome, float(outcome.fitness)
+
+
+__all__ = ["ExecutorBatchEvaluator", "LearningProgress", "ProgressCallback"]
