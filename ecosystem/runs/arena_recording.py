@@ -257,6 +257,7 @@ class ArenaRecording:
         self._edges: list[tuple[str, str]] = []
         self._batch_cache: tuple[tuple[tuple[int, int], ...], PoseBatch] | None = None
         self._last_flush = time.monotonic()
+        self._live_warned = False
         self._closed = False
 
     @classmethod
@@ -346,12 +347,13 @@ class ArenaRecording:
         cannot be reached is reported once in the log and otherwise ignored)."""
         self._last_flush = time.monotonic()
         try:
-            self.stream.flush(timeout_sec=5.0)
+            self.stream.flush(timeout_sec=0.2 if self._live_warned else 5.0)
         except RuntimeError as error:  # the gRPC sink; the file sink is flushed before it
             if self.live_url is None:
                 raise
-            log.warning("live viewer at %s: %s", self.live_url, error)
-            self.live_url = None
+            if not self._live_warned:
+                log.warning("live viewer at %s: %s", self.live_url, error)
+                self._live_warned = True
 
     def close(self) -> None:
         """Flush, write the file's footer and close; safe to call twice."""
