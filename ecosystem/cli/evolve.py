@@ -257,9 +257,12 @@ def run_replay(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
+    from ecosystem.experiment.arena_store import is_arena_run
     from ecosystem.experiment.store import open_run
     from ecosystem.runs.report import plot_fitness, print_table, run_summary
 
+    if is_arena_run(args.run):
+        return run_arena_report(args)
     with open_run(args.run) as store:
         summary = run_summary(store)
     png: Path | None = args.png
@@ -273,6 +276,33 @@ def run_report(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     print_table(summary, Console())
+    if png is not None:
+        print(f"plot: {png}")
+    return 0
+
+
+def run_arena_report(args: argparse.Namespace) -> int:
+    """``tol report`` of an arena run: fitness over births (paper 001 Fig. 4), the population
+    over time, and with ``--json`` the individuals and events."""
+    from ecosystem.runs.arena_report import arena_report, plot_arena, report_json
+
+    report = arena_report(args.run)
+    png: Path | None = args.png
+    if png is None and not args.json:
+        png = args.run / "fitness.png"
+    if png is not None:
+        plot_arena(report, writable_output(png))
+    if args.json:
+        print(report_json(report))
+        return 0
+    counts = report["counts"]
+    print(f"arena run {args.run} ({report['scheme']}): {counts['births']} births, "
+          f"deaths {counts['deaths']}, matings {counts['matings']}, "
+          f"miscarriages {counts['miscarriages']}, reseeds {counts['reseeds']}")
+    for window in report["windows"]:
+        median = "-" if window["median"] is None else f"{window['median']:.2f}"
+        print(f"  births {window['first']:>4}-{window['last']:<4} "
+              f"median speed {median} cm/s ({window['samples']} samples)")
     if png is not None:
         print(f"plot: {png}")
     return 0

@@ -115,10 +115,37 @@ class Breeder:
         slot: int,
     ) -> Conception:
         """A child of two tournament winners of ``population``."""
-        from genome.serialize import body_to_json
-
         rng = rng_for(self.seed, generation, slot, Stream.CONCEPTION)
         a, b = select_parents(population, self.config.population.tournament, rng)
+        return self._conceive(a, b, rng, individual_id=individual_id, generation=generation,
+                              slot=slot)
+
+    def conceive_pair(
+        self,
+        a: IndividualRow,
+        b: IndividualRow,
+        *,
+        individual_id: int,
+        generation: int,
+        slot: int,
+    ) -> Conception:
+        """A child of the given parents ``a`` and ``b`` (robots that met and mated)."""
+        rng = rng_for(self.seed, generation, slot, Stream.CONCEPTION)
+        return self._conceive(a, b, rng, individual_id=individual_id, generation=generation,
+                              slot=slot)
+
+    def _conceive(
+        self,
+        a: IndividualRow,
+        b: IndividualRow,
+        rng: np.random.Generator,
+        *,
+        individual_id: int,
+        generation: int,
+        slot: int,
+    ) -> Conception:
+        from genome.serialize import body_to_json
+
         body = self._child_body(a, b, rng)
         init_rng = rng_for(self.seed, generation, slot, Stream.BRAIN_INIT)
         brain = self._child_brain(a, b, body, rng, init_rng)

@@ -245,7 +245,7 @@ class ArenaRecording:
     Open with :meth:`open`; call :meth:`close` at the end (or use as a context manager).
     """
 
-    def __init__(self, stream: rr.RecordingStream, path: Path, config: ArenaConfig, *,
+    def __init__(self, stream: rr.RecordingStream, path: Path | None, config: ArenaConfig, *,
                  sample_hz: float, live_url: str | None, flush_interval_s: float):
         self.stream, self.path, self.config = stream, path, config
         self.live_url = live_url
@@ -261,20 +261,21 @@ class ArenaRecording:
         self._closed = False
 
     @classmethod
-    def open(cls, path: str | Path, config: ArenaConfig, *, live_url: str | None = None,
+    def open(cls, path: str | Path | None, config: ArenaConfig, *, live_url: str | None = None,
              sample_hz: float | None = None, recording_id: str | None = None,
              flush_interval_s: float = 2.0) -> ArenaRecording:
-        """Start recording to the file ``path`` (overwritten) and, with ``live_url`` (e.g.
-        ``rerun+http://127.0.0.1:9876/proxy``), to a viewer at the same time. ``sample_hz``:
-        pose samples per simulated second (default the config's ``recording.sample_hz``);
+        """Record to the file ``path`` (overwritten; None: no file) and, with
+        ``live_url`` (e.g. ``rerun+http://127.0.0.1:9876/proxy``), to a viewer as well.
+        ``sample_hz``: pose samples per simulated second (default: ``recording.sample_hz``);
         ``flush_interval_s``: wall time between two flushes of the file."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        if path is not None:
+            path = Path(path)
+            path.parent.mkdir(parents=True, exist_ok=True)
         hz = config.recording.sample_hz if sample_hz is None else sample_hz
         if not (math.isfinite(hz) and hz > 0.0):
             raise ValueError(f"sample_hz must be positive, got {hz}")
         stream = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
-        sinks: list[Any] = [rr.FileSink(path)]
+        sinks: list[Any] = [] if path is None else [rr.FileSink(path)]
         if live_url is not None:
             sinks.append(rr.GrpcSink(live_url))
         stream.set_sinks(*sinks, default_blueprint=arena_blueprint())

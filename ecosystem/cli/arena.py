@@ -1,0 +1,120 @@
+"""``tol arena``: a population living in one arena (paper 001), central or autonomous.
+
+    tol arena [CONFIG] [--run DIR] [--resume] [--seed S] [--set KEY=VALUE ...]
+              [--live URL] [--no-rrd] [--json]
+
+Without CONFIG it runs ``experiments/arena_central.toml``'s built-in twin (the defaults of
+:mod:`ecosystem.experiment.arena_config` with central selection). The run directory defaults to
+``runs/<experiment name>-<seed>``. ``--resume`` continues a run that was interrupted (even by
+kill -9) from its last checkpoint, with the config stored in it. ``--live URL`` streams the
+recording to a running Rerun viewer (``rerun`` prints its URL) while it is also written to
+``RUN/arena.rrd``. A progress bar (simulated time, population, births) goes to stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+from ecosystem.cli.arguments import seed
+from ecosystem.cli.errors import UserError
+from ecosystem.cli.progress import StderrProgress
+from ecosystem.experiment.arena_config import ArenaConfig
+
+
+def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("config", metavar="CONFIG", nargs="?", type=Path, default=None,
+                        help="arena TOML file (default: central selection, paper 001 sec. 2.4)")
+    parser.add_argument("--run", type=Path, default=None, metavar="DIR",
+                        help="run directory (default runs/<experiment name>-<seed>)")
+    parser.add_argument("--resume", action="store_true", help="continue the run in DIR")
+    parser.add_argument("--seed", type=seed, default=None, help="override experiment.seed")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override any config key, e.g. central.births=20 (repeatable)")
+    parser.add_argument("--live", default=None, metavar="URL",
+                        help="also stream the recording to this Rerun viewer "
+                        "(e.g. rerun+http://127.0.0.1:9876/proxy)")
+    parser.add_argument("--no-rrd", action="store_true", help="do not write RUN/arena.rrd")
+    parser.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+
+
+def requested_config(args: argparse.Namespace) -> ArenaConfig:
+    """The config file (or the built-in default) with the command line's overrides."""
+    from ecosystem.experiment.arena_config import load_arena_config, with_arena_overrides
+    from ecosystem.experiment.config import parse_assignment
+
+    config = load_arena_config(args.config) if args.config is not None else ArenaConfig()
+    overrides: dict[str, Any] = dict(parse_assignment(text) for text in args.set)
+    if args.seed is not None:
+        overrides["experiment.seed"] = args.seed
+    if args.no_rrd:
+        overrides["recording.rrd"] = False
+    return with_arena_overrides(config, overrides)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ecosystem.experiment.arena_store import ArenaStore
+    from ecosystem.runs.arena_run import run_arena
+
+    if args.resume:
+        if args.run is None:
+            raise UserError("--resume needs --run DIR")
+        config = _resume_config(args, ArenaStore)
+    else:
+        config = requested_config(args)
+    run_dir = args.run or Path("runs") / f"{config.experiment.name}-{config.experiment.seed}"
+    with _ArenaProgress() as progress:
+        summary = run_arena(config, run_dir, resume=args.resume, live_url=args.live,
+                            progress=progress.census)
+    if args.json:
+        print(json.dumps({k: str(v) if isinstance(v, Path) else v
+                          for k, v in vars(summary).items()}))
+    else:
+        print(f"arena run {summary.run_dir}: {summary.time_s:.1f} s simulated, "
+              f"{summary.births} births, {summary.deaths} deaths, {summary.population} alive, "
+              f"{summary.events} events stored ({summary.wall_s:.0f} s)")
+    return 0
+
+
+def _resume_config(args: argparse.Namespace, store_type: Any) -> ArenaConfig:
+    """The stored config with the command line's runtime keys (recording) changed."""
+    if args.config is not None or args.seed is not None:
+        raise UserError("--resume takes the config stored in the run; give no CONFIG or --seed")
+    from ecosystem.experiment.arena_config import parse_arena_config, with_arena_overrides
+
+    with store_type.open(args.run) as store:
+        stored = parse_arena_config(store.meta()["config_toml"], source=f"{args.run}")
+    overrides: dict[str, Any] = {"recording.rrd": False} if args.no_rrd else {}
+    from ecosystem.experiment.config import parse_assignment
+
+    overrides.update(dict(parse_assignment(text) for text in args.set))
+    return with_arena_overrides(stored, overrides)
+
+
+class _ArenaProgress:
+    """Simulated time as the bar; population and births as fields."""
+
+    def __init__(self) -> None:
+        self.bar: StderrProgress | None = None
+
+    def __enter__(self) -> _ArenaProgress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+
+    def census(self, row: Any, end_s: float) -> None:
+        if self.bar is None:
+            self.bar = StderrProgress(
+                int(end_s), head="arena t={task.fields[t]} pop {task.fields[pop]} "
+                "births {task.fields[births]}", count_label="s", t="0", pop="-", births="0")
+            self.bar.__enter__()
+        best = "-" if row.best_fitness != row.best_fitness else f"{row.best_fitness:.2f}"
+        self.bar.show(min(int(row.time_s), int(end_s)), t=f"{row.time_s:.0f}",
+                      pop=str(row.population), births=str(row.births), best=best)
+
+
+__all__ = ["add_arguments", "requested_config", "run"]
