@@ -68,6 +68,8 @@ class ArenaSection:
     * ``tipped_s``: a robot upside down this long is removed (``tipped``; 0: never).
     * ``spawn_clearance_m``: a newborn is placed at least this far (base to base) from every
       other robot; ``checkpoint_interval_s``: simulated time between two checkpoints.
+    * ``founder_body``: a reference body (``tol bodies``) that every founder (initial or
+      reseeded robot) has, with a random brain; empty: random bodies of ``body.family``.
     """
 
     scheme: Scheme = "central"
@@ -81,6 +83,7 @@ class ArenaSection:
     tipped_s: float = 10.0
     spawn_clearance_m: float = 0.6
     checkpoint_interval_s: float = 60.0
+    founder_body: str = ""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -217,6 +220,8 @@ def validate_arena(config: ArenaConfig, source: str = "<config>") -> None:
              "must be >= 0 and below half the arena size", a.spawn_clearance_m)
     _require(a.checkpoint_interval_s >= a.window_s, source, "arena.checkpoint_interval_s",
              f"must be >= arena.window_s ({a.window_s})", a.checkpoint_interval_s)
+    if a.founder_body:
+        _check_founder_body(config, source)
     _validate_central(config, source)
     _validate_autonomous(config, source)
     i = config.infancy
@@ -230,6 +235,18 @@ def validate_arena(config: ArenaConfig, source: str = "<config>") -> None:
     _require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
              config.experiment.seed)
     check_components(breeding, source)
+
+
+def _check_founder_body(config: ArenaConfig, source: str) -> None:
+    from bodies.library import reference_genome
+    from genome.errors import TolError
+
+    try:
+        genome = reference_genome(config.arena.founder_body)
+    except TolError as error:
+        raise ConfigError(f"{source}: key 'arena.founder_body': {error}") from None
+    _require(genome.family == config.body.family, source, "arena.founder_body",
+             f"must be of body.family {config.body.family!r}", config.arena.founder_body)
 
 
 def _validate_central(config: ArenaConfig, source: str) -> None:
@@ -255,10 +272,12 @@ def _validate_autonomous(config: ArenaConfig, source: str) -> None:
     _require(0.0 < u.clinic_radius_m < half, source, "autonomous.clinic_radius_m",
              f"must be positive and below the half size ({half} m)", u.clinic_radius_m)
     _require(u.max_age_s > 0.0, source, "autonomous.max_age_s", "must be positive", u.max_age_s)
-    _require(0 <= u.min_population <= config.arena.initial_population, source,
-             "autonomous.min_population",
-             f"must be in [0, arena.initial_population ({config.arena.initial_population})]",
+    _require(u.min_population >= 0, source, "autonomous.min_population", "must be >= 0",
              u.min_population)
+    if config.arena.scheme == "autonomous":
+        initial = config.arena.initial_population
+        _require(u.min_population <= initial, source, "autonomous.min_population",
+                 f"must be <= arena.initial_population ({initial})", u.min_population)
     _require(0.0 < u.duration_s <= 1e7, source, "autonomous.duration_s",
              "must be in (0, 1e7] s", u.duration_s)
 

@@ -88,13 +88,21 @@ class Breeder:
         bodies only wastes its first generation.
         """
         from genome.body import random_body
-        from genome.serialize import body_to_json
 
         rng = rng_for(self.seed, generation, slot, Stream.CONCEPTION)
         for _ in range(RANDOM_BODY_ATTEMPTS):
             body = random_body(self.config.body.family, rng, self.body_limits())
             if self._brain_for(body) is not None:
                 break
+        return self.conceive_with_body(body, individual_id=individual_id, generation=generation,
+                                       slot=slot)
+
+    def conceive_with_body(
+        self, body: BodyGenome, *, individual_id: int, generation: int, slot: int
+    ) -> Conception:
+        """An individual of the given body with a random brain (from its BRAIN_INIT stream)."""
+        from genome.serialize import body_to_json
+
         brain = self._fresh_brain(body, rng_for(self.seed, generation, slot, Stream.BRAIN_INIT))
         return Conception(
             id=individual_id,

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ecosystem.experiment.arena_config import (
     ArenaConfig,
@@ -86,14 +87,15 @@ def run_arena(
     try:
         recording = _open_recording(path, config, live_url, resume)
         observer = _Observer(recording, progress, end_time_s(config))
-        arena = (Arena.resume(store, observer=observer, config=config) if resume
-                 else Arena.new(config, store=store, observer=observer))
-        try:
-            arena.run(until_s=until_s)
-        finally:
-            arena.close()
-            if recording is not None:
-                recording.close()
+        with threadpool_limits(limits=1):  # one core: BLAS threads only slow small products
+            arena = (Arena.resume(store, observer=observer, config=config) if resume
+                     else Arena.new(config, store=store, observer=observer))
+            try:
+                arena.run(until_s=until_s)
+            finally:
+                arena.close()
+                if recording is not None:
+                    recording.close()
         return ArenaSummary(
             run_dir=path, time_s=arena.time_s, births=arena.births,
             deaths=arena.state.deaths, population=len(arena.residents),

@@ -293,6 +293,14 @@ class Arena:
         )
 
     def conceive_random(self, individual_id: int) -> Conception:
+        """A founder: a random body (or ``arena.founder_body``) with a random brain."""
+        if self.config.arena.founder_body:
+            from bodies.library import reference_genome
+
+            return self._breeder.conceive_with_body(
+                reference_genome(self.config.arena.founder_body), individual_id=individual_id,
+                generation=0, slot=individual_id,
+            )
         return self._breeder.conceive_random(individual_id=individual_id, generation=0,
                                              slot=individual_id)
 
