@@ -86,14 +86,6 @@ class LifeSettings:
 # ----------------------------------------------------------------------- the life
 
 
-def episode_settings(episode: EpisodeSettings) -> EpisodeSettings:
-    """The settings of a run's episodes: the config's ``[episode]`` section already is them.
-
-    Kept for :mod:`ecosystem.runs.run_recording`, which still calls it; use the section itself.
-    """
-    return episode
-
-
 @dataclass(frozen=True, kw_only=True)
 class Embodiment:
     """A developed individual: its body plan, its brain, and its born brain genome."""
@@ -300,7 +292,6 @@ __all__ = [
     "Stream",
     "describe",
     "embody",
-    "episode_settings",
     "live",
     "rng_for",
 ]

@@ -48,7 +48,7 @@ def replay_outcome(
     StoreError if the individual never had a body (its development failed).
     """
     from ecosystem.life.evaluation import make_controller
-    from ecosystem.life.individual import EmbodimentError, embody, episode_settings
+    from ecosystem.life.individual import EmbodimentError, embody
     from ecosystem.sim.episode import recording_settings, run_episode
 
     try:
@@ -56,7 +56,7 @@ def replay_outcome(
     except EmbodimentError as error:
         raise StoreError(f"individual {row.id} cannot be replayed: {error}") from None
     controller = make_controller(body.brain, body.born_parameters())
-    settings = episode_settings(config.episode)
+    settings = config.episode
     if recorder is not None:
         settings = recording_settings(settings)
     outcome = run_episode(body.plan, controller, settings, recorder=recorder)
