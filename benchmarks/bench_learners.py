@@ -1,5 +1,5 @@
 """Benchmark: best speed (cm/s) after N evaluations of T seconds, for every learner, on gecko and
-spider, several seeds, with wall times (issue 4).
+spider, several seeds, with wall times.
 
     python benchmarks/bench_learners.py --evaluations 100 --seconds 30 --seeds 1 2 3 --workers 2 \\
         --json benchmarks/results/learners.json > benchmarks/results/learners.md
