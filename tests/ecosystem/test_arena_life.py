@@ -12,7 +12,11 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.experiment.arena_config import ArenaConfig, arena_config_to_toml, with_arena_overrides
+from ecosystem.experiment.arena_config import (
+    ArenaConfig,
+    arena_config_to_toml,
+    with_arena_overrides,
+)
 from ecosystem.experiment.arena_store import ArenaStore
 from ecosystem.life.arena.engine import Arena
 from ecosystem.runs.arena_run import run_arena
