@@ -132,23 +132,22 @@ class ArenaStore:
 
     @classmethod
     def create(cls, directory: str | Path, config_toml: str) -> ArenaStore:
-        """Make a new run directory; StoreError if it already holds a run or is not writable."""
+        """Make a new run directory; StoreError if it already holds a run or is not writable.
+
+        The database is written complete (schema and meta) under a temporary name and then
+        renamed, so a reader never sees a half-made store, and a kill leaves none behind.
+        """
         path = Path(directory)
         if (path / DB_NAME).exists():
             raise StoreError(f"{path}: already holds an arena run (resume it with --resume)")
         try:
             path.mkdir(parents=True, exist_ok=True)
+            _write_new_database(path / DB_NAME, config_toml)
         except OSError as error:
             raise StoreError(
-                f"{path}: cannot create the run directory ({error.strerror})"
+                f"{path}: cannot create the arena run ({error.strerror})"
             ) from None
         store = cls._open(path, write=True)
-        with store._db:
-            store._db.executescript(_SCHEMA)
-            store._db.executemany("INSERT INTO meta VALUES (?, ?)", [
-                ("kind", "arena"), ("schema", str(SCHEMA_VERSION)),
-                ("config_toml", config_toml), ("created_at", repr(time.time())),
-            ])
         _write_atomically(path / CONFIG_NAME, config_toml)
         return store
 
@@ -277,6 +276,23 @@ class ArenaStore:
 def is_arena_run(directory: str | Path) -> bool:
     """True if ``directory`` holds an arena run database."""
     return (Path(directory) / DB_NAME).is_file()
+
+
+def _write_new_database(path: Path, config_toml: str) -> None:
+    """The schema and meta rows in a new database at ``path``, made under a temporary name."""
+    temporary = path.with_name(path.name + ".new")
+    temporary.unlink(missing_ok=True)
+    connection = sqlite3.connect(temporary)
+    try:
+        with connection:
+            connection.executescript(_SCHEMA)
+            connection.executemany("INSERT INTO meta VALUES (?, ?)", [
+                ("kind", "arena"), ("schema", str(SCHEMA_VERSION)),
+                ("config_toml", config_toml), ("created_at", repr(time.time())),
+            ])
+    finally:
+        connection.close()
+    os.replace(temporary, path)
 
 
 def _take_lock(path: Path) -> int:

@@ -119,10 +119,11 @@ def test_kill_9_at_any_moment_then_resume_loses_and_duplicates_nothing(tmp_path:
                                cwd=Path(__file__).resolve().parents[2])
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:  # kill after the second checkpoint, mid-way
-        if (tmp_path / "killed" / "arena.sqlite").exists():
+        if (tmp_path / "killed" / "arena.sqlite").exists():  # complete once it exists
             with ArenaStore.open(tmp_path / "killed") as store:
-                if store.latest_checkpoint() and store.latest_checkpoint()[0] >= 8.0:
-                    break
+                checkpoint = store.latest_checkpoint()
+            if checkpoint is not None and checkpoint[0] >= 8.0:
+                break
         time.sleep(0.05)
     os.kill(process.pid, signal.SIGKILL)
     process.wait()
