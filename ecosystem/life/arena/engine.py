@@ -188,7 +188,7 @@ class Arena:
 
     def run(self, *, until_s: float | None = None) -> None:
         """Run until the scheme's end (or ``until_s`` of simulated time, or extinction)."""
-        per_check = self.config_episode().controls_per_check
+        per_check = self.world.settings.episode.controls_per_check
         while not self.finished and (until_s is None or self.time_s < until_s - 1e-9):
             for key, reason in self.world.step():
                 if key in self.residents:
@@ -197,9 +197,6 @@ class Arena:
                 self._tick()
         if self.finished:
             self._finish()
-
-    def config_episode(self) -> EpisodeSettings:
-        return self.world.settings.episode
 
     def _tick(self) -> None:
         self.state.tick += 1
