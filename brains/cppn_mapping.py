@@ -42,11 +42,11 @@ from brains.base import (
     check_parameters,
 )
 from brains.cpg import JOINT_PARAMETERS, CpgSpec
-from brains.cppn_network import cppn_network
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
 from genome.brain_genome import BrainGenome, GenomeKind
 from genome.cppn import CppnConfig, CppnGenome, crossover_cppn, mutate_cppn, random_cppn
+from genome.cppn_network import cppn_network
 
 CPPN_BRAIN_NAMES: tuple[str, ...] = ("cppn-cpg", "cppn-spline", "hyperneat")
 

@@ -11,7 +11,8 @@ any worker.
 
 The settings live in :mod:`genome.cppn_config`, the genome values and their JSON form in
 :mod:`genome.cppn_genome`; both are re-exported here, so ``genome.cppn`` is the one import for
-CPPN genomes. The numpy network that evaluates a genome is :mod:`brains.cppn_network`.
+CPPN genomes. The numpy network that evaluates a genome is :mod:`genome.cppn_network` (used by
+CPPN brains and by CPPN-grown bodies).
 """
 
 from __future__ import annotations

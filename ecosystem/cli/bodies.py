@@ -2,14 +2,16 @@
 
     tol bodies [--json]
     tol body NAME|GENOME.json|- [--json] [--urdf OUT]
-    tol random-body --family robogen|yamor --seed S [--max-modules N] [--max-depth D]
+    tol random-body --family robogen|yamor --seed S [--encoding tree|cppn] [--max-modules N]
+                    [--max-depth D] [--allow-immobile]
 
 ``tol bodies`` lists the reference bodies (name, family, modules, active_joints, mass_kg,
 description). ``tol body`` develops one body (a reference name such as ``gecko`` or
 ``yamor-t-10``, a body genome JSON file, or ``-`` for a genome on stdin) and reports its modules,
 links, active joints, total mass (kg), bounding box (m, development pose) and pruned genes; with
 ``--urdf OUT`` it also writes the plan as URDF. ``tol random-body`` writes a random genome's JSON
-to stdout.
+to stdout: a module tree (``--encoding tree``, the default) or a CPPN body (``--encoding cppn``,
+redrawn until its body has an active joint unless ``--allow-immobile``).
 """
 
 from __future__ import annotations
@@ -40,6 +42,10 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
                             help="module limit (20)")
         parser.add_argument("--max-depth", type=non_negative_int, default=None,
                             help="tree depth limit (10)")
+        parser.add_argument("--encoding", choices=("tree", "cppn"), default="tree",
+                            help="body encoding (tree)")
+        parser.add_argument("--allow-immobile", action="store_true",
+                            help="cppn: keep the first draw even without an active joint")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -55,7 +61,7 @@ def resolve_body(spec: str) -> Any:
     file, or ``-`` (a genome on stdin)."""
     from bodies.develop import develop
     from bodies.library import REFERENCE_BODIES, reference_plan
-    from genome.serialize import body_from_json
+    from genome.body_encoding import any_body_from_json as body_from_json
 
     if spec == "-":
         return develop(body_from_json(sys.stdin.read(), source="<stdin>"))
@@ -166,8 +172,9 @@ def _describe_body(args: argparse.Namespace) -> int:
 def _random_body(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from bodies.cppn_growth import random_mobile_cppn_body
     from genome.body import DEFAULT_BODY_LIMITS, BodyLimits, random_body
-    from genome.serialize import body_to_json
+    from genome.body_encoding import any_body_to_json
 
     limits = BodyLimits(
         max_modules=(
@@ -177,6 +184,12 @@ def _random_body(args: argparse.Namespace) -> int:
     )
     if args.seed < 0:
         raise BodyError(f"--seed must be >= 0, got {args.seed}")
-    genome = random_body(args.family, np.random.default_rng(args.seed), limits)
-    print(body_to_json(genome, indent=2))
+    rng = np.random.default_rng(args.seed)
+    if args.encoding == "tree":
+        genome: Any = random_body(args.family, rng, limits)
+    else:
+        genome, _ = random_mobile_cppn_body(
+            args.family, rng, limits, attempts=1 if args.allow_immobile else 100
+        )
+    print(any_body_to_json(genome, indent=2))
     return 0

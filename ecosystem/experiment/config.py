@@ -90,16 +90,22 @@ class PopulationConfig:
 
 @dataclass(frozen=True, kw_only=True)
 class BodyConfig:
-    """Body genomes: gene family, development limits and the crossover probability.
+    """Body genomes: encoding, gene family, development limits and the crossover probability.
 
-    A child body is ``crossover_body`` of its parents with probability ``crossover_probability``
-    (else a copy of the first parent), then ``mutate_body``.
+    ``encoding`` is ``"tree"`` (direct module trees, :mod:`genome.body`) or ``"cppn"`` (bodies
+    grown by a CPPN, :mod:`genome.cppn_body`; ``max_modules`` and ``max_depth`` are its growth
+    limits). A child body is the crossover of its parents with probability
+    ``crossover_probability`` (else a copy of the first parent), then one mutation. Random bodies
+    are redrawn until they have an active joint; with ``allow_immobile = false`` a CPPN child is
+    also re-varied until it has one (tree children are kept as they come).
     """
 
+    encoding: str = "tree"
     family: str = "robogen"
     max_modules: int = 10
     max_depth: int = 4
     crossover_probability: float = 0.5
+    allow_immobile: bool = False
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -346,12 +352,16 @@ def check_components(config: EvolveConfig, source: str = "<config>") -> None:
     on); direct brains learn with a vector learner.
     """
     from brains import BRAIN_NAMES
+    from genome.body_encoding import ENCODINGS
     from genome.families import FAMILIES
     from learners import LEARNER_NAMES
 
     if config.body.family not in FAMILIES:
         raise ConfigError(f"{source}: key 'body.family' must be one of "
                           f"{', '.join(sorted(FAMILIES))}, got {config.body.family!r}")
+    if config.body.encoding not in ENCODINGS:
+        raise ConfigError(f"{source}: key 'body.encoding' must be one of "
+                          f"{', '.join(ENCODINGS)}, got {config.body.encoding!r}")
     if config.brain.name not in BRAIN_NAMES:
         raise ConfigError(f"{source}: key 'brain.name' must be one of "
                           f"{', '.join(BRAIN_NAMES)}, got {config.brain.name!r}")

@@ -108,10 +108,10 @@ def embody(body_json: str, brain_json: str, brain: BrainConfig) -> Embodiment:
     """Develop the body genome and make the brain for it; EmbodimentError naming the stage."""
     from bodies.develop import develop
     from brains import make_brain
-    from genome.serialize import body_from_json
+    from genome.body_encoding import any_body_from_json
 
     try:
-        plan = develop(body_from_json(body_json, source="body genome"))
+        plan = develop(any_body_from_json(body_json, source="body genome"))
     except TolError as error:  # GenomeError, BodyError
         raise EmbodimentError(f"develop: {error}") from error
     try:

@@ -107,11 +107,14 @@ def life_settings(config: EvolveConfig) -> LifeSettings:
 
 
 def body_signature(row: IndividualRow) -> frozenset[str]:
-    """The body as a set of ``"<slot path>:<module type>"`` entries (one per module gene)."""
-    from genome.body import iter_sites, path_name
-    from genome.serialize import body_from_json
+    """The body as a set of ``"<slot path>:<module type>"`` entries (one per module gene; a CPPN
+    body's genes are the tree it grows)."""
+    from bodies.cppn_growth import grow_tree
+    from genome.body import BodyGenome, iter_sites, path_name
+    from genome.body_encoding import any_body_from_json
 
-    body = body_from_json(row.body_genome, source=f"individual {row.id} body")
+    genome = any_body_from_json(row.body_genome, source=f"individual {row.id} body")
+    body = genome if isinstance(genome, BodyGenome) else grow_tree(genome)
     return frozenset(f"{path_name(s.path)}:{s.gene.module_type}" for s in iter_sites(body.root))
 
 

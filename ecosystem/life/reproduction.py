@@ -7,13 +7,15 @@ the population); the second tournament excludes the first winner when there is a
 winner is the fittest entrant; ties go to the older (smaller id).
 
 Its **body genome** is ``crossover_body(a, b)`` with probability ``body.crossover_probability``
-(else a copy of ``a``'s), then one ``mutate_body``. Its **brain genome** starts from what the
-parents pass on under the inheritance mode (:mod:`ecosystem.life.inheritance`); the child's brain
-varies it (:meth:`brains.base.Brain.child_genome`, with the ``[brain]`` rates): direct brains
-cross by parameter name, express on the child's body and mutate each parameter
-(:mod:`brains.direct`); CPPN brains cross and mutate the CPPN (:mod:`brains.cppn_mapping`). A
-child whose body has no brain gets the brain's bodiless rules (:meth:`brains.base.Brain.bodiless`,
-the brain made for the gecko standing in for the body it lacks).
+(else a copy of ``a``'s), then one ``mutate_body``; with ``body.encoding = "cppn"`` the same with
+the CPPN body operators (:mod:`genome.cppn_body`), redone (up to :data:`CHILD_BODY_ATTEMPTS` times)
+until the child has an active joint unless ``body.allow_immobile``. Its **brain genome** starts
+from what the parents pass on under the inheritance mode (:mod:`ecosystem.life.inheritance`); the
+child's brain varies it (:meth:`brains.base.Brain.child_genome`, with the ``[brain]`` rates):
+direct brains cross by parameter name, express on the child's body and mutate each parameter
+(:mod:`brains.direct`); CPPN brains cross and mutate the CPPN (:mod:`brains.cppn_mapping`). A child
+whose body has no brain gets the brain's bodiless rules (:meth:`brains.base.Brain.bodiless`, the
+brain made for the gecko standing in for the body it lacks).
 
 All draws come from the child's CONCEPTION stream (fresh brain values from its BRAIN_INIT stream),
 so a conception depends only on the seed, the child's place and its candidate parents.
@@ -34,11 +36,15 @@ from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import Conception, Stream, rng_for
 from ecosystem.life.inheritance import inherited_brain_json
 from genome.body import BodyGenome, BodyLimits
+from genome.body_encoding import AnyBodyGenome
 from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
-from genome.errors import TolError
+from genome.cppn_body import CppnBodyGenome
+from genome.errors import GenomeError, TolError
 
 RANDOM_BODY_ATTEMPTS = 100
 """Random bodies drawn at most for one initial individual (see ``Breeder.conceive_random``)."""
+CHILD_BODY_ATTEMPTS = 20
+"""Variations of the parents' CPPN bodies tried at most for one child with an active joint."""
 
 
 def tournament(
@@ -85,23 +91,25 @@ class Breeder:
 
         Random bodies are redrawn (up to :data:`RANDOM_BODY_ATTEMPTS` times) until one develops
         and has a brain (at least one active joint): a population that starts with motionless
-        bodies only wastes its first generation.
+        bodies only wastes its first generation (``body.allow_immobile`` keeps the first draw).
         """
-        from genome.body import random_body
+        from genome.body_encoding import random_body_genome
 
         rng = rng_for(self.seed, generation, slot, Stream.CONCEPTION)
+        body_config = self.config.body
         for _ in range(RANDOM_BODY_ATTEMPTS):
-            body = random_body(self.config.body.family, rng, self.body_limits())
-            if self._brain_for(body) is not None:
+            body = random_body_genome(body_config.encoding, body_config.family, rng,
+                                      self.body_limits())
+            if body_config.allow_immobile or self._brain_for(body) is not None:
                 break
         return self.conceive_with_body(body, individual_id=individual_id, generation=generation,
                                        slot=slot)
 
     def conceive_with_body(
-        self, body: BodyGenome, *, individual_id: int, generation: int, slot: int
+        self, body: AnyBodyGenome, *, individual_id: int, generation: int, slot: int
     ) -> Conception:
         """An individual of the given body with a random brain (from its BRAIN_INIT stream)."""
-        from genome.serialize import body_to_json
+        from genome.body_encoding import any_body_to_json as body_to_json
 
         brain = self._fresh_brain(body, rng_for(self.seed, generation, slot, Stream.BRAIN_INIT))
         return Conception(
@@ -152,7 +160,7 @@ class Breeder:
         generation: int,
         slot: int,
     ) -> Conception:
-        from genome.serialize import body_to_json
+        from genome.body_encoding import any_body_to_json as body_to_json
 
         body = self._child_body(a, b, rng)
         init_rng = rng_for(self.seed, generation, slot, Stream.BRAIN_INIT)
@@ -171,12 +179,16 @@ class Breeder:
 
     def _child_body(
         self, a: IndividualRow, b: IndividualRow, rng: np.random.Generator
-    ) -> BodyGenome:
-        from genome.serialize import body_from_json
+    ) -> AnyBodyGenome:
+        from genome.body_encoding import any_body_from_json
         from genome.variation import crossover_body, mutate_body
 
-        body_a = body_from_json(a.body_genome, source=f"individual {a.id} body")
-        body_b = body_from_json(b.body_genome, source=f"individual {b.id} body")
+        body_a = any_body_from_json(a.body_genome, source=f"individual {a.id} body")
+        body_b = any_body_from_json(b.body_genome, source=f"individual {b.id} body")
+        if isinstance(body_a, CppnBodyGenome) and isinstance(body_b, CppnBodyGenome):
+            return self._child_cppn_body(body_a, body_b, rng)
+        if not (isinstance(body_a, BodyGenome) and isinstance(body_b, BodyGenome)):
+            raise GenomeError(f"individuals {a.id} and {b.id} have bodies of two encodings")
         limits = self.body_limits()
         if rng.random() < self.config.body.crossover_probability:
             body = crossover_body(body_a, body_b, rng, limits)
@@ -184,7 +196,21 @@ class Breeder:
             body = body_a
         return mutate_body(body, rng, limits)
 
-    def _brain_for(self, body: BodyGenome) -> Brain | None:
+    def _child_cppn_body(
+        self, a: CppnBodyGenome, b: CppnBodyGenome, rng: np.random.Generator
+    ) -> CppnBodyGenome:
+        """Crossover (with ``body.crossover_probability``) and one mutation of the parents' CPPN
+        bodies, redone until the child has an active joint (unless ``body.allow_immobile``)."""
+        from genome.cppn_body import crossover_cppn_body, mutate_cppn_body
+
+        for _ in range(CHILD_BODY_ATTEMPTS):
+            crossed = rng.random() < self.config.body.crossover_probability
+            body = mutate_cppn_body(crossover_cppn_body(a, b, rng) if crossed else a, rng)
+            if self.config.body.allow_immobile or self._brain_for(body) is not None:
+                break
+        return body
+
+    def _brain_for(self, body: AnyBodyGenome) -> Brain | None:
         """The child's brain, or None when its body does not develop or has no brain."""
         from bodies.develop import develop
         from brains import make_brain
@@ -197,7 +223,7 @@ class Breeder:
 
     # ------------------------------------------------------------------ brains
 
-    def _rules_for(self, body: BodyGenome) -> GenomeRules:
+    def _rules_for(self, body: AnyBodyGenome) -> GenomeRules:
         """The genome rules of the child's brain, or the bodiless ones when it has none."""
         brain = self._brain_for(body)
         return brain if brain is not None else self._reference_brain.bodiless()
@@ -212,14 +238,14 @@ class Breeder:
             self.config.brain.name, reference_plan("gecko"), **self.config.brain.options
         )
 
-    def _fresh_brain(self, body: BodyGenome, rng: np.random.Generator) -> BrainGenome:
+    def _fresh_brain(self, body: AnyBodyGenome, rng: np.random.Generator) -> BrainGenome:
         return self._rules_for(body).random_genome(rng)
 
     def _child_brain(
         self,
         a: IndividualRow,
         b: IndividualRow,
-        body: BodyGenome,
+        body: AnyBodyGenome,
         rng: np.random.Generator,
         init_rng: np.random.Generator,
     ) -> BrainGenome:

@@ -12,7 +12,6 @@ from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.base import BrainError, Sensors
 from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain
-from brains.cppn_network import cppn_network
 from genome.body import BodyLimits, random_body
 from genome.cppn import (
     CppnConfig,
@@ -22,6 +21,7 @@ from genome.cppn import (
     connection_innovation,
     mutate_cppn,
 )
+from genome.cppn_network import cppn_network
 
 
 def _brain(name: str, plan: BodyPlan, **options) -> CppnBrain:  # type: ignore[no-untyped-def]

@@ -10,7 +10,6 @@ import neat
 import numpy as np
 import pytest
 
-from brains.cppn_network import cppn_network
 from genome.cppn import (
     DEFAULT_ACTIVATIONS,
     CppnConfig,
@@ -20,6 +19,7 @@ from genome.cppn import (
     mutate_cppn,
     random_cppn,
 )
+from genome.cppn_network import cppn_network
 from genome.errors import GenomeError
 
 CONFIG = CppnConfig()

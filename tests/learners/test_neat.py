@@ -8,8 +8,8 @@ import random
 import numpy as np
 import pytest
 
-from brains.cppn_network import cppn_network
 from genome.cppn import CppnConfig, CppnGenome, random_cppn
+from genome.cppn_network import cppn_network
 from learners import make_learner, save_state
 from learners.base import LearnerError, load_state
 
