@@ -98,14 +98,16 @@ def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def requested_config(args: argparse.Namespace, base: EvolveConfig | None = None) -> EvolveConfig:
-    """The config file (or ``base``, or the built-in default) with the CLI overrides."""
+    """The config file (or ``base``, or the built-in default) with the CLI overrides, its
+    ``infancy.options`` being the options the infancies use (tuned ones included, as stored)."""
     from ecosystem.experiment.config import load_config, with_overrides
+    from ecosystem.life.learner_setup import with_learner_options
 
     if args.config is not None:
         config = load_config(args.config)
     else:
         config = base if base is not None else EvolveConfig()
-    return with_overrides(config, cli_overrides(args))
+    return with_learner_options(with_overrides(config, cli_overrides(args)))
 
 
 def default_run_directory(config: EvolveConfig) -> Path:
@@ -153,8 +155,11 @@ def resumed_config(store: Any, args: argparse.Namespace) -> EvolveConfig:
         identity_differences,
         parse_config,
     )
+    from ecosystem.life.learner_setup import with_learner_options
 
-    stored = parse_config(store.config_toml, source=f"{store.directory}/config.toml")
+    stored = with_learner_options(  # a run stored without its tuned options compares the same
+        parse_config(store.config_toml, source=f"{store.directory}/config.toml")
+    )
     requested = requested_config(args, base=stored)
     changed = identity_differences(stored, requested)
     if changed:

@@ -14,17 +14,21 @@
   as in Revolve's RL PoWER (3 control points per joint to start unless ``x0`` is given, one more
   after every tenth of the budget; see :func:`spline_growth`).
 
-Options are :data:`TUNED_OPTIONS` for the (learner, brain) pair, overridden by the caller's.
+Options are :data:`TUNED_OPTIONS` for the (learner, brain) pair, overridden by the caller's
+(:func:`learner_options`); :func:`with_learner_options` writes them into a run's config, so that
+the stored config records the options its infancies use.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from brains.base import Brain, Candidate, Resampler
+from ecosystem.experiment.config import EvolveConfig, OptionValue
 from learners import learner_genome_kind, make_learner
 from learners.base import Learner
 from learners.power import Growth
@@ -36,7 +40,7 @@ INITIAL_SPLINE_POINTS = 3
 GROWTH_STAGES = 10
 """Revolve adds a point every 100 of its 1,000 evaluations: 10 stages, scaled to the budget."""
 
-TUNED_OPTIONS: dict[tuple[str, str], dict[str, object]] = {
+TUNED_OPTIONS: dict[tuple[str, str], dict[str, OptionValue]] = {
     ("es", "cpg"): {"sigma": 0.05},
     ("cmaes", "cpg"): {"sigma": 0.1},
     ("power-es", "cpg"): {"sigma": 0.1},
@@ -63,9 +67,28 @@ class InfancySetup:
     initial: Candidate | None
 
 
-def default_options(learner_name: str, brain_name: str) -> dict[str, object]:
+def default_options(learner_name: str, brain_name: str) -> dict[str, OptionValue]:
     """Tuned learner options for a brain (empty: the learner's own defaults)."""
     return dict(TUNED_OPTIONS.get((learner_name, brain_name), {}))
+
+
+def learner_options(
+    learner_name: str, brain_name: str, options: Mapping[str, OptionValue] | None = None
+) -> dict[str, OptionValue]:
+    """The options an infancy of ``learner_name`` on brain ``brain_name`` uses: the tuned ones
+    (:func:`default_options`), each overridden by ``options``."""
+    return {**default_options(learner_name, brain_name), **(options or {})}
+
+
+def with_learner_options(config: EvolveConfig) -> EvolveConfig:
+    """``config`` with ``infancy.options`` replaced by the options its infancies use.
+
+    Idempotent, and a no-op on a config whose options already hold the tuned keys; two configs
+    that run the same infancies are equal after it (``{}`` and the tuned options alike).
+    """
+    infancy = config.infancy
+    options = learner_options(infancy.learner, config.brain.name, infancy.options)
+    return dataclasses.replace(config, infancy=dataclasses.replace(infancy, options=options))
 
 
 def make_infancy_learner(
@@ -85,7 +108,7 @@ def make_infancy_learner(
     ``evaluations`` is the budget (it paces spline growth). LearnerError for an unknown learner,
     BrainError for an impossible pairing or a wrong ``x0``.
     """
-    merged = {**default_options(learner_name, brain.name), **(options or {})}
+    merged: dict[str, object] = {**learner_options(learner_name, brain.name), **(options or {})}
     if grow_splines and learner_name in GROWING_LEARNERS and "growth" not in merged:
         grown = brain.growing(INITIAL_SPLINE_POINTS)
         if grown is not None:
@@ -153,8 +176,10 @@ __all__ = [
     "TUNED_OPTIONS",
     "InfancySetup",
     "default_options",
+    "learner_options",
     "make_infancy_learner",
     "prepare_infancy",
     "seed_sequence",
     "spline_growth",
+    "with_learner_options",
 ]

@@ -1,4 +1,5 @@
-"""The learner factory of infancy: seeds, pairings of learners and brains, born candidates."""
+"""The learner factory of infancy: seeds, pairings of learners and brains, born candidates, the
+tuned options and the config that records them."""
 
 from __future__ import annotations
 
@@ -8,7 +9,14 @@ import pytest
 from bodies.library import reference_plan
 from brains import make_brain
 from brains.base import BrainError
-from ecosystem.life.learner_setup import prepare_infancy, seed_sequence
+from ecosystem.experiment.config import EvolveConfig, config_to_toml, parse_config, with_overrides
+from ecosystem.life.learner_setup import (
+    TUNED_OPTIONS,
+    learner_options,
+    prepare_infancy,
+    seed_sequence,
+    with_learner_options,
+)
 from genome.cppn import CppnGenome
 
 
@@ -52,3 +60,28 @@ def test_a_vector_learner_on_a_cppn_brain_tunes_its_direct_brain() -> None:
 def test_a_cppn_learner_needs_a_cppn_brain() -> None:
     with pytest.raises(BrainError, match="needs a CPPN brain"):
         prepare_infancy("neat", make_brain("cpg", reference_plan("gecko")), seed=1)
+
+
+def test_learner_options_are_the_tuned_ones_overridden_by_the_given() -> None:
+    assert learner_options("es", "cpg") == TUNED_OPTIONS[("es", "cpg")]
+    assert learner_options("es", "cpg", {"sigma": 0.3, "max_sigma": 0.4}) == {
+        "sigma": 0.3, "max_sigma": 0.4,
+    }
+    assert learner_options("neat", "cppn-cpg", {"population_size": 4}) == {"population_size": 4}
+
+
+def test_the_infancy_learner_gets_the_tuned_options() -> None:
+    brain = make_brain("cpg", reference_plan("gecko"))
+    for learner in ("es", "power"):
+        setup = prepare_infancy(learner, brain, seed=1)
+        assert setup.learner.options.sigma == TUNED_OPTIONS[(learner, "cpg")]["sigma"]
+
+
+def test_a_config_records_the_options_its_infancies_use() -> None:
+    config = with_overrides(EvolveConfig(), {"infancy.learner": "power-es"})
+    resolved = with_learner_options(config)
+    assert resolved.infancy.options == TUNED_OPTIONS[("power-es", "cpg")]
+    assert with_learner_options(resolved) == resolved
+    overridden = with_overrides(config, {"infancy.options": {"sigma": 0.3}})
+    assert with_learner_options(overridden).infancy.options == {"sigma": 0.3}
+    assert parse_config(config_to_toml(resolved)) == resolved
