@@ -26,7 +26,6 @@ Errors name the file and the key, like the evolution experiment's.
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -46,6 +45,7 @@ from ecosystem.experiment.config import (
     _section_from_dict,
     _toml_value,
     check_components,
+    parse_toml,
 )
 
 Scheme = Literal["central", "autonomous"]
@@ -172,11 +172,7 @@ def load_arena_config(path: str | Path) -> ArenaConfig:
 
 
 def parse_arena_config(text: str, source: str = "<string>") -> ArenaConfig:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ConfigError(f"{source}: malformed TOML ({error})") from None
-    return arena_config_from_dict(data, source)
+    return arena_config_from_dict(parse_toml(text, source), source)
 
 
 def arena_config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> ArenaConfig:
@@ -247,6 +243,8 @@ def _check_founder_body(config: ArenaConfig, source: str) -> None:
         raise ConfigError(f"{source}: key 'arena.founder_body': {error}") from None
     _require(genome.family == config.body.family, source, "arena.founder_body",
              f"must be of body.family {config.body.family!r}", config.arena.founder_body)
+    _require(config.body.encoding == "tree", source, "arena.founder_body",
+             "is a module tree: it needs body.encoding = \"tree\"", config.arena.founder_body)
 
 
 def _validate_central(config: ArenaConfig, source: str) -> None:

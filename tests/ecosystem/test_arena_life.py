@@ -152,3 +152,10 @@ def test_an_arena_can_be_driven_without_store_or_recording() -> None:
     arena.run(until_s=3.0)
     assert math.isclose(arena.time_s, 3.0, abs_tol=1e-9) and len(arena.residents) >= 1
     arena.close()
+
+
+def test_an_arena_of_cppn_grown_bodies_lives_and_breeds(tmp_path: Path) -> None:
+    summary = run_arena(_config(**{"body.encoding": "cppn", "central.births": 1}), tmp_path / "r")
+    assert summary.finished and summary.births == 1
+    _, individuals, _ = _stored(tmp_path / "r")
+    assert all('"cppn-body"' in row.body_genome for row in individuals)
