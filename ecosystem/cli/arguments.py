@@ -2,6 +2,14 @@
 
 A value out of range raises :class:`argparse.ArgumentTypeError`, which argparse turns into one
 usage line and ``error: argument --seed: ...`` on stderr with exit code 2, before any work starts.
+
+Valid ranges (the README's "Reliability" section lists them per option):
+
+* seeds: integers in [0, 2**63);
+* counts (evaluations, iterations, trials, ids, modules): integers in [1, :data:`MAX_COUNT`];
+* workers: integers in [1, :data:`MAX_WORKERS`];
+* episode lengths (``--seconds``): finite numbers in (0, :data:`MAX_EPISODE_S`] s, so an
+  episode's trajectory always fits in memory (at 10 Hz, 36,000 samples at most).
 """
 
 from __future__ import annotations
@@ -14,6 +22,14 @@ SEED_LIMIT = 2**63
 """Seeds are below 2**63: they are written to TOML and SQLite, whose integers are 64-bit signed."""
 
 
+MAX_COUNT = 10**6
+"""The largest count an option takes: a million evaluations of one second is already days."""
+MAX_WORKERS = 1024
+"""The largest number of worker processes a local pool or LocalCluster is asked for."""
+MAX_EPISODE_S = 3600.0
+"""The longest episode (s of simulated time) a command runs."""
+
+
 def _integer(text: str) -> int:
     try:
         return int(text)
@@ -21,21 +37,31 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
 
 
-def _at_least(low: int, what: str) -> Callable[[str], int]:
+def _in_range(low: int, high: int) -> Callable[[str], int]:
+    """A parser of integers in [low, high]."""
+
     def parse(text: str) -> int:
         value = _integer(text)
-        if value < low:
-            raise argparse.ArgumentTypeError(f"must be {what}, got {value}")
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"must be an integer in [{low}, {high:,}], got {value}"
+            )
         return value
 
     return parse
 
 
-positive_int = _at_least(1, "an integer >= 1")
-"""An integer >= 1 (counts: evaluations, workers, modules, ids)."""
+positive_int = _in_range(1, MAX_COUNT)
+"""An integer in [1, MAX_COUNT] (counts: evaluations, iterations, modules, ids)."""
 
-non_negative_int = _at_least(0, "an integer >= 0")
-"""An integer >= 0 (limits where 0 means "none", such as a tree depth)."""
+non_negative_int = _in_range(0, MAX_COUNT)
+"""An integer in [0, MAX_COUNT] (limits where 0 means "none", such as a tree depth)."""
+
+record_id = _in_range(1, 2**63 - 1)
+"""A stored row's id: an integer in [1, 2**63) (SQLite's integers)."""
+
+worker_count = _in_range(1, MAX_WORKERS)
+"""An integer in [1, MAX_WORKERS] (worker processes)."""
 
 
 def seed(text: str) -> int:
@@ -57,4 +83,26 @@ def positive_float(text: str) -> float:
     return value
 
 
-__all__ = ["SEED_LIMIT", "non_negative_int", "positive_float", "positive_int", "seed"]
+def episode_seconds(text: str) -> float:
+    """An episode length in s: a finite number in (0, MAX_EPISODE_S]."""
+    value = positive_float(text)
+    if value > MAX_EPISODE_S:
+        raise argparse.ArgumentTypeError(
+            f"must be at most {MAX_EPISODE_S:g} s (one hour of simulated time), got {text}"
+        )
+    return value
+
+
+__all__ = [
+    "MAX_COUNT",
+    "MAX_EPISODE_S",
+    "MAX_WORKERS",
+    "SEED_LIMIT",
+    "episode_seconds",
+    "non_negative_int",
+    "positive_float",
+    "positive_int",
+    "record_id",
+    "seed",
+    "worker_count",
+]

@@ -24,6 +24,7 @@ from typing import Any
 
 from bodies.errors import BodyError
 from ecosystem.cli.arguments import non_negative_int, positive_int, seed
+from ecosystem.cli.outputs import writable_output
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -61,16 +62,20 @@ def resolve_body(spec: str) -> Any:
     file, or ``-`` (a genome on stdin)."""
     from bodies.develop import develop
     from bodies.library import REFERENCE_BODIES, reference_plan
+    from ecosystem.cli.parameters import check_json_depth
     from genome.body_encoding import any_body_from_json as body_from_json
 
     if spec == "-":
-        return develop(body_from_json(sys.stdin.read(), source="<stdin>"))
+        text = sys.stdin.read()
+        check_json_depth(text, "<stdin>")
+        return develop(body_from_json(text, source="<stdin>"))
     path = Path(spec)
     if path.is_file():
         try:
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as error:
             raise BodyError(f"cannot read {spec}: {error}") from None
+        check_json_depth(text, str(path))
         return develop(body_from_json(text, source=str(path)))
     if spec.endswith(".json"):
         raise BodyError(f"genome file {spec!r} does not exist")
@@ -143,6 +148,8 @@ def _list_bodies(args: argparse.Namespace) -> int:
 def _describe_body(args: argparse.Namespace) -> int:
     from bodies.urdf import plan_to_urdf
 
+    if args.urdf is not None:
+        writable_output(args.urdf, "--urdf")
     plan = resolve_body(args.body)
     summary = describe_plan(plan)
     if args.urdf is not None:
@@ -182,8 +189,6 @@ def _random_body(args: argparse.Namespace) -> int:
         ),
         max_depth=DEFAULT_BODY_LIMITS.max_depth if args.max_depth is None else args.max_depth,
     )
-    if args.seed < 0:
-        raise BodyError(f"--seed must be >= 0, got {args.seed}")
     rng = np.random.default_rng(args.seed)
     if args.encoding == "tree":
         genome: Any = random_body(args.family, rng, limits)

@@ -23,9 +23,10 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.arguments import positive_int, seed
-from ecosystem.cli.errors import UserError
+from ecosystem.cli.arguments import record_id, seed, worker_count
+from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.workload import announce_work
 from ecosystem.experiment.config import INHERITANCE_MODES, EvolveConfig
 
 
@@ -34,7 +35,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         _evolve_arguments(parser)
     elif command == "replay":
         parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
-        parser.add_argument("--individual", type=positive_int, required=True, metavar="ID",
+        parser.add_argument("--individual", type=record_id, required=True, metavar="ID",
                             help="id of the stored individual")
         parser.add_argument("--rrd", type=Path, default=None,
                             help="recording to write (default RUN/individual-ID.rrd)")
@@ -57,7 +58,7 @@ def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--inheritance", choices=INHERITANCE_MODES, default=None,
                         help="override experiment.inheritance")
     parser.add_argument("--seed", type=seed, default=None, help="override experiment.seed")
-    parser.add_argument("--workers", type=positive_int, default=None,
+    parser.add_argument("--workers", type=worker_count, default=None,
                         help="override execution.workers (worker processes)")
     parser.add_argument("--executor", choices=("local", "dask"), default=None,
                         help="override execution.executor")
@@ -115,30 +116,53 @@ def default_run_directory(config: EvolveConfig) -> Path:
 
 
 def run_evolve(args: argparse.Namespace) -> int:
-    """Check everything first (config, directory, executor), then create or open the run."""
+    """Check everything first (config, directory, work, executor), then create or open the run.
+
+    A resumed run is opened for writing (locked, checked whole) before the executor starts, so
+    a second writer or a damaged run is refused at once; a new run is created once its executor
+    is up, so a bad executor leaves no run behind.
+    """
     from ecosystem.experiment.config import check_components, config_to_toml
     from ecosystem.experiment.store import RunStore, check_new_run_directory
 
     config = requested_config(args)
     directory = args.run if args.run is not None else default_run_directory(config)
+    store: Any = None
     if args.resume:
-        with RunStore.open(directory) as stored:
-            config = resumed_config(stored, args)
+        store = RunStore.open(directory, writer=True)
+        try:
+            config = resumed_config(store, args)
+        except BaseException:
+            store.close()
+            raise
     else:
         check_components(config, _config_source(args))
         check_new_run_directory(directory)
-    with _executor(config) as executor:
-        if args.resume:
-            store = RunStore.open(directory)
-            store.write_config_copy()  # in case a kill came between the database and the copy
-        else:
-            store = RunStore.create(directory, config_toml=config_to_toml(config))
-        with store:
+    _announce(config)
+    try:
+        with _executor(config) as executor:
+            if store is None:
+                store = RunStore.create(directory, config_toml=config_to_toml(config))
+            else:
+                store.write_config_copy()  # in case a kill came between the database and the copy
             print(f"run directory: {directory}", flush=True)
             final = _evolve_in(store, config, executor)
             rrd = _record(store, config)
+    finally:
+        if store is not None:
+            store.close()
     _print_outcome(directory, final, rrd)
     return 0
+
+
+def _announce(config: EvolveConfig) -> None:
+    """The note on stderr for a very large run (:mod:`ecosystem.cli.workload`)."""
+    from ecosystem.life.population import total_births
+
+    births = total_births(config)
+    evaluations = 1 if config.experiment.inheritance == "darwinian" else config.infancy.evaluations
+    announce_work("evolve", episodes=births * evaluations, episode_s=config.episode.seconds,
+                  settle_s=config.episode.settle_s)
 
 
 def _config_source(args: argparse.Namespace) -> str:
@@ -276,14 +300,28 @@ def run_report(args: argparse.Namespace) -> int:
     if png is not None:
         plot_fitness(summary, writable_output(png))
     if args.json:
-        print(json.dumps(summary))
-        return 0
-    from rich.console import Console
+        print(json.dumps(summary), flush=True)
+    else:
+        from rich.console import Console
 
-    print_table(summary, Console())
-    if png is not None:
-        print(f"plot: {png}")
+        print_table(summary, Console())
+        if png is not None:
+            print(f"plot: {png}", flush=True)
+    _refuse_damage(args.run, summary)
     return 0
+
+
+def _refuse_damage(run: Path, summary: dict[str, Any]) -> None:
+    """After the report of what could be read: StoreError (exit 2) naming what was skipped."""
+    from ecosystem.experiment.store import StoreError
+
+    damaged = summary.get("damaged", [])
+    if damaged:
+        more = f" (and {len(damaged) - 1} more)" if len(damaged) > 1 else ""
+        raise StoreError(
+            f"{run}: the report skipped {len(damaged)} damaged part(s) of the database: "
+            f"{damaged[0]}{more}"
+        )
 
 
 def run_arena_report(args: argparse.Namespace) -> int:
@@ -311,18 +349,3 @@ def run_arena_report(args: argparse.Namespace) -> int:
     if png is not None:
         print(f"plot: {png}")
     return 0
-
-
-def writable_output(path: Path) -> Path:
-    """``path``, once it is known that it can be written (tried, nothing left behind);
-    UserError naming it otherwise."""
-    existed = path.exists()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with path.open("ab"):  # appends nothing: an existing file stays as it is
-            pass
-    except OSError as error:
-        raise UserError(f"{path}: cannot write this file ({error.strerror})") from None
-    if not existed:
-        path.unlink()
-    return path

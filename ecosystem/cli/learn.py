@@ -23,11 +23,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import positive_float, positive_int, seed
+from ecosystem.cli.arguments import episode_seconds, positive_int, seed, worker_count
 from ecosystem.cli.bodies import resolve_body
 from ecosystem.cli.errors import UserError
-from ecosystem.cli.parameters import read_parameter_vector
+from ecosystem.cli.outputs import writable_output
+from ecosystem.cli.parameters import check_json_depth, check_within_bounds, read_parameter_vector
 from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.workload import announce_work
 
 if TYPE_CHECKING:
     from bodies.plan import BodyPlan
@@ -52,11 +54,12 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         "--evaluations", metavar="N", type=positive_int, default=100, help="episode budget (100)"
     )
     parser.add_argument(
-        "--seconds", metavar="T", type=positive_float, default=30.0, help="episode length in s (30)"
+        "--seconds", metavar="T", type=episode_seconds, default=30.0,
+        help="episode length in s, (0, 3600] (30)"
     )
     parser.add_argument("--seed", metavar="S", type=seed, default=0, help="root random seed (0)")
     parser.add_argument(
-        "--workers", metavar="K", type=positive_int, default=None,
+        "--workers", metavar="K", type=worker_count, default=None,
         help="worker processes (all cores)",
     )
     parser.add_argument(
@@ -89,13 +92,19 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.sim.episode import EpisodeSettings
 
     check_budget(args.evaluations)
+    if args.rrd is not None:
+        writable_output(args.rrd, "--rrd")
+    announce_work("learn", episodes=args.evaluations, episode_s=args.seconds)
     plan = resolve_body(args.body)
     brain = make_named_brain(args.brain, plan)
+    x0 = read_x0(args.x0) if args.x0 is not None else None
+    if x0 is not None:
+        check_within_bounds(brain, x0, f"--x0 {args.x0}")
     setup = prepare_infancy(
         args.learner,
         brain,
         seed=args.seed,
-        x0=read_x0(args.x0) if args.x0 is not None else None,
+        x0=x0,
         options=parse_options(args.option),
         evaluations=args.evaluations,
     )
@@ -112,13 +121,16 @@ def run(args: argparse.Namespace) -> int:
             progress=bar.update,
             initial=setup.initial,
         )
-    if args.rrd is not None:
-        _record(args.rrd, plan, setup.brain, result, episode)
     report = learning_report(args, result, setup.brain)
     if args.json:
-        print(json.dumps(report))
+        print(json.dumps(report), flush=True)
     else:
         _print_summary(report)
+    if args.rrd is not None:  # after the result is out: a failing recording never loses it
+        try:
+            _record(args.rrd, plan, setup.brain, result, episode)
+        except (OSError, RuntimeError) as error:
+            raise UserError(f"--rrd {args.rrd}: cannot write the recording ({error})") from None
     return 0
 
 
@@ -140,6 +152,7 @@ def parse_options(pairs: list[str]) -> dict[str, Any]:
         key, sep, text = pair.partition("=")
         if not sep or not key:
             raise UserError(f"--option {pair!r}: expected KEY=VALUE")
+        check_json_depth(text, f"--option {key}")
         try:
             options[key] = json.loads(text)
         except json.JSONDecodeError:

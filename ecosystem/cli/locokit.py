@@ -21,54 +21,50 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.errors import UserError
-
-COUNTS = ("trials", "iterations", "playback_windows", "failure_iterations", "leg_iterations")
-"""Number options that count something: each must be >= 1."""
+from ecosystem.cli.arguments import positive_int, seed
+from ecosystem.cli.outputs import writable_output
+from ecosystem.cli.workload import announce_work
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     sub = parser.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT")
     learn = sub.add_parser("learn", help="online gait learning vs the trot (Table 1)")
-    learn.add_argument("--trials", type=int, default=5, help="learning trials (5)")
+    learn.add_argument("--trials", type=positive_int, default=5, help="learning trials (5)")
     failure = sub.add_parser("failure", help="actuator failures (sec. 6.2)")
     failure.add_argument("--which", choices=("hind-leg", "knees", "both"), default="both",
                          help="which actuators stop (both: one run each)")
-    failure.add_argument("--failure-iterations", type=int, default=40,
+    failure.add_argument("--failure-iterations", type=positive_int, default=40,
                          help="SPSA iterations after the failure (40)")
     legs = sub.add_parser("legs", help="leg-design optimization (sec. 6.3)")
     legs.add_argument("--narrow", action="store_true",
                       help="add sec. 6.4's narrow legal reachable space to the constraints")
     extremes = sub.add_parser("leg-extremes", help="A_max, S_max, L_min of eq. 8")
     for name, p in (("learn", learn), ("failure", failure), ("legs", legs)):
-        p.add_argument("--iterations", type=int, default=50,
+        p.add_argument("--iterations", type=positive_int, default=50,
                        help="SPSA iterations of online learning (50, two 7.14 s windows each)")
-        p.add_argument("--playback-windows", type=int, default=6,
+        p.add_argument("--playback-windows", type=positive_int, default=6,
                        help="reward windows of a playback (6)")
         p.add_argument("--rrd", default=None, metavar="OUT",
                        help=f"write a Rerun recording of the robot's life ({name})")
     for p in (legs, extremes):
-        p.add_argument("--leg-iterations", type=int, default=None,
+        p.add_argument("--leg-iterations", type=positive_int, default=None,
                        help="SPSA iterations on the leg lengths (legs 200, extremes 100)")
     for p in (learn, failure, legs, extremes):
-        p.add_argument("--seed", type=int, default=0, help="random seed (0)")
+        p.add_argument("--seed", type=seed, default=0, help="random seed (0)")
         p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def check_numbers(args: argparse.Namespace) -> None:
-    """UserError naming the option if a count is below 1 or the seed is negative."""
-    for name in COUNTS:
-        value = getattr(args, name, None)
-        if value is not None and value < 1:
-            raise UserError(f"--{name.replace('_', '-')} must be >= 1, got {value}")
-    if args.seed < 0:
-        raise UserError(f"--seed must be >= 0, got {args.seed}")
+WINDOW_S = 7.14
+"""The reward window of the gait experiments (s), for the work estimate."""
 
 
 def run(args: argparse.Namespace) -> int:
-    check_numbers(args)
+    if getattr(args, "rrd", None):
+        writable_output(Path(args.rrd), "--rrd")
+    announce_work("locokit", episodes=_windows(args), episode_s=WINDOW_S, settle_s=0.0)
     result = _experiment(args)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -104,6 +100,16 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
     return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
                               rrd_path=args.rrd, narrow=args.narrow)
+
+
+def _windows(args: argparse.Namespace) -> int:
+    """About how many reward windows the experiment simulates (for the work estimate)."""
+    iterations = getattr(args, "iterations", 0) or 0
+    per_run = 2 * (iterations + getattr(args, "failure_iterations", 0)) + getattr(
+        args, "playback_windows", 0
+    )
+    legs = getattr(args, "leg_iterations", None) or 0
+    return getattr(args, "trials", 1) * per_run + legs
 
 
 def _rng(seed: int) -> Any:

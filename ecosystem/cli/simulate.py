@@ -9,8 +9,9 @@ with ``rng = numpy.random.default_rng(S)``: a direct brain's ``initial_parameter
 brain's random CPPN).
 ``--params FILE`` is a JSON list of floats (or an object with ``parameters`` or
 ``best_parameters``, as ``tol learn --json`` prints), or a CPPN genome JSON for a CPPN brain; the
-brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length exits with
-code 2 and one line.
+brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length, or with a
+value outside the brain's bounds (which the brain would clip silently), exits with code 2 and one
+line. ``--seconds`` is in (0, 3600]; ``--rrd`` is checked writable before the episode runs.
 
 The output (``--json``: one object on stdout) has body, brain, seed, seconds, displacement_m,
 speed_cm_s, fitness, reason, terms and wall_s (the episode's wall-clock time, s). The same
@@ -28,9 +29,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import positive_float, seed
+from ecosystem.cli.arguments import episode_seconds, seed
 from ecosystem.cli.errors import UserError
-from ecosystem.cli.parameters import read_json, read_parameter_vector
+from ecosystem.cli.outputs import writable_output
+from ecosystem.cli.parameters import check_within_bounds, read_json, read_parameter_vector
 
 if TYPE_CHECKING:
     from brains.base import Brain, Candidate, Controller
@@ -45,7 +47,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--brain", default="cpg", help=f"brain: {BRAIN_CHOICES} (default cpg)")
     parser.add_argument(
-        "--seconds", type=positive_float, default=30.0, help="episode length in s (30)"
+        "--seconds", type=episode_seconds, default=30.0,
+        help="episode length in s, (0, 3600] (30)"
     )
     parser.add_argument("--seed", type=seed, default=0, help="random seed of the brain (0)")
     parser.add_argument(
@@ -61,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.cli.bodies import resolve_body
     from ecosystem.sim.errors import SimError
 
+    if args.rrd is not None:
+        writable_output(args.rrd, "--rrd")
     plan = resolve_body(args.body)
     brain = make_brain(args.brain, plan)
     controller, brain_genome = make_controller(brain, args.params, np.random.default_rng(args.seed))
@@ -107,6 +112,8 @@ def make_controller(
         candidate = brain.born_candidate(brain.random_genome(rng))
     else:
         candidate = read_candidate(params)
+        if isinstance(candidate, np.ndarray):
+            check_within_bounds(brain, candidate, f"--params {params}")
     try:
         controller = brain.controller_for(candidate)
     except BrainError as error:

@@ -211,11 +211,19 @@ def load_config(path: str | Path) -> EvolveConfig:
 
 
 def parse_config(text: str, source: str = "<string>") -> EvolveConfig:
+    return config_from_dict(parse_toml(text, source), source)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """The tables of TOML ``text``; ConfigError naming ``source`` if it is malformed or nested so
+    deep that the parser would recurse out of its stack (tomllib is pure: nothing is left half
+    done)."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise ConfigError(f"{source}: malformed TOML ({error})") from None
-    return config_from_dict(data, source)
+    except RecursionError:
+        raise ConfigError(f"{source}: TOML nested too deep to read") from None
 
 
 def config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> EvolveConfig:
@@ -302,37 +310,79 @@ def _check_type(value: Any, hint: Any, key: str, source: str) -> Any:
     raise ConfigError(f"{source}: key '{key}' has an unsupported type {hint}")  # pragma: no cover
 
 
+MAX_POPULATION = 10_000
+"""The largest ``population.mu`` and ``population.offspring``."""
+MAX_GENERATIONS = 10_000
+"""The largest ``population.generations``."""
+MAX_BIRTHS = 1_000_000
+"""The most births a run may have (``population.births``, or mu + generations x offspring)."""
+MAX_EVALUATIONS = 1_000_000
+"""The largest ``infancy.evaluations``."""
+MAX_MODULES = 1_000
+"""The largest ``body.max_modules``."""
+MAX_WORKERS = 1_024
+"""The largest ``execution.workers``."""
+EPISODE_RANGES: dict[str, tuple[float, float]] = {
+    "seconds": (0.1, 3600.0),
+    "settle_s": (0.0, 60.0),
+    "timestep_s": (1e-4, 0.02),
+    "steps_per_control": (1, 1000),
+}
+"""Valid [low, high] of the ``[episode]`` keys: at least one 10-Hz sample per episode, at most an
+hour; physics between 10 kHz and 50 Hz (coarser steps fling every body, so every fitness would be
+0). The control period (timestep_s x steps_per_control) must also divide into 10-Hz samples."""
+
+
 def validate(config: EvolveConfig, source: str = "<config>") -> None:
     """Range checks that types alone cannot express; each error names its key."""
-    p = config.population
-    _require(p.mu >= 1, source, "population.mu", "must be at least 1", p.mu)
-    _require(p.offspring >= 1, source, "population.offspring", "must be at least 1", p.offspring)
-    _require(p.generations >= 0, source, "population.generations", "must be >= 0", p.generations)
-    _require(p.births >= 0, source, "population.births", "must be >= 0", p.births)
-    _require(p.tournament_size >= 0, source, "population.tournament_size",
-             "must be >= 0 (0: the scheme's default)", p.tournament_size)
-    if p.scheme == "comma":
-        _require(p.offspring >= p.mu, source, "population.offspring",
-                 f"must be >= population.mu ({p.mu}) for the comma scheme", p.offspring)
+    _validate_population(config.population, source)
     b = config.body
-    _require(b.max_modules >= 1, source, "body.max_modules", "must be at least 1", b.max_modules)
-    _require(b.max_depth >= 0, source, "body.max_depth", "must be >= 0", b.max_depth)
+    _require_between(b.max_modules, 1, MAX_MODULES, source, "body.max_modules")
+    _require_between(b.max_depth, 0, MAX_MODULES, source, "body.max_depth")
     _require_probability(b.crossover_probability, source, "body.crossover_probability")
     r = config.brain
     _require_probability(r.mutation_rate, source, "brain.mutation_rate")
     _require_probability(r.crossover_probability, source, "brain.crossover_probability")
-    _require(r.mutation_sigma >= 0, source, "brain.mutation_sigma", "must be >= 0",
-             r.mutation_sigma)
+    _require_between(r.mutation_sigma, 0.0, 10.0, source, "brain.mutation_sigma")
     i = config.infancy
-    _require(i.evaluations >= 1, source, "infancy.evaluations", "must be at least 1", i.evaluations)
-    e = config.episode  # EpisodeSettings checked the rest; an evaluation needs time to move
-    _require(e.seconds > 0, source, "episode.seconds", "must be positive", e.seconds)
+    _require_between(i.evaluations, 1, MAX_EVALUATIONS, source, "infancy.evaluations")
+    _validate_episode(config.episode, source)
     x = config.execution
-    _require(x.workers >= 1, source, "execution.workers", "must be at least 1", x.workers)
+    _require_between(x.workers, 1, MAX_WORKERS, source, "execution.workers")
     _require(bool(config.experiment.name.strip()), source, "experiment.name",
              "must not be empty", config.experiment.name)
     _require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
              config.experiment.seed)
+
+
+def _validate_population(p: PopulationConfig, source: str) -> None:
+    """Sizes in their ranges, and a total number of births the run can hold."""
+    _require_between(p.mu, 1, MAX_POPULATION, source, "population.mu")
+    _require_between(p.offspring, 1, MAX_POPULATION, source, "population.offspring")
+    _require_between(p.generations, 0, MAX_GENERATIONS, source, "population.generations")
+    _require_between(p.births, 0, MAX_BIRTHS, source, "population.births")
+    _require(p.tournament_size >= 0, source, "population.tournament_size",
+             "must be >= 0 (0: the scheme's default)", p.tournament_size)
+    _require(p.tournament_size <= MAX_POPULATION, source, "population.tournament_size",
+             f"must be at most {MAX_POPULATION:,}", p.tournament_size)
+    if p.scheme == "comma":
+        _require(p.offspring >= p.mu, source, "population.offspring",
+                 f"must be >= population.mu ({p.mu}) for the comma scheme", p.offspring)
+    if p.scheme != "steady-state":
+        total = p.mu + p.generations * p.offspring
+        _require(total <= MAX_BIRTHS, source, "population.generations",
+                 f"makes {total:,} births (mu + generations x offspring), more than "
+                 f"{MAX_BIRTHS:,}", p.generations)
+
+
+def _validate_episode(e: EpisodeSettings, source: str) -> None:
+    """The ``[episode]`` keys in :data:`EPISODE_RANGES`."""
+    for key, (low, high) in EPISODE_RANGES.items():
+        _require_between(getattr(e, key), low, high, source, f"episode.{key}")
+
+
+def _require_between(value: float, low: float, high: float, source: str, key: str) -> None:
+    _require(low <= value <= high, source, key, f"must be in [{low:,g}, {high:,g}]", value)
 
 
 def _require(ok: bool, source: str, key: str, what: str, value: Any) -> None:
@@ -425,6 +475,8 @@ def parse_assignment(text: str) -> tuple[str, Any]:
         value = tomllib.loads(f"v = {raw.strip()}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
+    except RecursionError:
+        raise ConfigError(f"command line: --set {key.strip()}: value nested too deep") from None
     return key.strip(), value
 
 
@@ -493,7 +545,11 @@ def _toml_value(value: Any) -> str:
 
 __all__ = [
     "EPISODE_KEYS",
+    "EPISODE_RANGES",
     "INHERITANCE_MODES",
+    "MAX_BIRTHS",
+    "MAX_EVALUATIONS",
+    "MAX_POPULATION",
     "RUNTIME_SECTIONS",
     "BodyConfig",
     "BrainConfig",
@@ -515,6 +571,7 @@ __all__ = [
     "load_config",
     "parse_assignment",
     "parse_config",
+    "parse_toml",
     "section_keys",
     "validate",
     "with_overrides",

@@ -5,6 +5,7 @@ Layout of a run directory::
     RUN/config.toml     the effective experiment config (a copy; the database holds the original)
     RUN/run.sqlite      the database (WAL mode: RUN/run.sqlite-wal and -shm beside it)
     RUN/run.rrd         the run recording (written by ecosystem.runs.run_recording)
+    RUN/run.lock        held (flock) by the one process writing the run
 
 Tables:
 
@@ -14,14 +15,26 @@ Tables:
   ``id``: a second insert of the same individual is a :class:`StoreError`, never a duplicate;
 * ``generations``: population statistics, one row per finished generation.
 
-Only the run's main process writes; workers return results to it. A process killed at any
-moment (kill -9) leaves every committed row intact (SQLite's WAL journal, ``synchronous=FULL``)
-and nothing half-written.
+Only the run's main process writes; workers return results to it. One process at a time may
+write a run: :meth:`RunStore.create` and ``RunStore.open(..., writer=True)`` take an exclusive
+``flock`` on ``RUN/run.lock`` (the kernel drops it when the process ends, even by kill -9, so a
+lock is never stale) and a second writer is refused at once. A process killed at any moment
+leaves every committed row intact (SQLite's WAL journal, ``synchronous=FULL``) and nothing
+half-written.
+
+Damage (a damaged database page, a row whose JSON does not decode) is a :class:`StoreError`
+naming the run, the table and the row; a writer checks the whole database before it starts, so a
+damaged run is refused before anything in its directory changes (:func:`left_as_found`).
+Readers (``tol report``, ``tol replay``) only read; on read-only storage they open the database
+read-only (immutable when SQLite cannot make its shared-memory file there: rows a killed writer
+left in an un-checkpointed WAL are then not seen), and :meth:`RunStore.readable_individuals`
+reads around damaged rows.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import fcntl
 import functools
 import json
 import os
@@ -40,6 +53,9 @@ SCHEMA_VERSION = 1
 DB_NAME = "run.sqlite"
 CONFIG_NAME = "config.toml"
 RRD_NAME = "run.rrd"
+LOCK_NAME = "run.lock"
+_SIDE_FILES = (f"{DB_NAME}-wal", f"{DB_NAME}-shm", LOCK_NAME)
+"""Files that opening a run may create beside the database; a refusal removes those it made."""
 
 
 class StoreError(TolError):
@@ -131,9 +147,15 @@ class _Table(typing.Generic[Row]):
         return tuple(_encode(kinds[name], getattr(row, name)) for name in self.columns)
 
     def row(self, values: Sequence[Any]) -> Row:
+        """The row of stored ``values``; ValueError naming the column that does not decode."""
         kinds = self.kinds
-        return self.row_type(**{name: _decode(kinds[name], value)
-                                for name, value in zip(self.columns, values, strict=True)})
+        decoded = {}
+        for name, value in zip(self.columns, values, strict=True):
+            try:
+                decoded[name] = _decode(kinds[name], value)
+            except (ValueError, TypeError, AttributeError, KeyError, IndexError) as error:
+                raise ValueError(f"column {name!r} does not decode ({error})") from None
+        return self.row_type(**decoded)
 
 
 def _encode(kind: Any, value: Any) -> Any:
@@ -163,9 +185,12 @@ _SCHEMA = "\n".join([
 class RunStore:
     """The database of one run. Use :meth:`create` or :meth:`open`; close it (context manager)."""
 
-    def __init__(self, directory: Path, connection: sqlite3.Connection) -> None:
+    def __init__(
+        self, directory: Path, connection: sqlite3.Connection, lock: RunLock | None = None
+    ) -> None:
         self.directory = directory
         self._db = connection
+        self._lock = lock
 
     # ------------------------------------------------------------------ opening
 
@@ -183,6 +208,13 @@ class RunStore:
             directory.mkdir(parents=True, exist_ok=True)
         except OSError as error:
             raise StoreError(f"{directory}: cannot create the run directory ({error})") from None
+        lock = RunLock.acquire(directory)
+        try:
+            check_new_run_directory(directory)  # another writer may have made it meanwhile
+        except StoreError:
+            lock.release()
+            raise
+        lock.sign()
         staging = directory / f".{DB_NAME}.new"
         for leftover in directory.glob(f".{DB_NAME}.new*"):  # an earlier create killed midway
             leftover.unlink()
@@ -200,24 +232,40 @@ class RunStore:
         connection.close()  # checkpoints and removes the WAL: the file is complete
         staging.replace(directory / DB_NAME)  # atomic: the run exists whole or not at all
         _fsync_directory(directory)  # the rename itself survives a power cut, not only a kill
-        store = cls(directory, _connect(directory / DB_NAME, create=False))
+        store = cls(directory, _connect(directory / DB_NAME, create=False), lock)
         store.write_config_copy()
         return store
 
     @classmethod
-    def open(cls, directory: str | Path) -> RunStore:
-        """Open an existing run; StoreError if ``directory`` is not a run directory."""
+    def open(cls, directory: str | Path, *, writer: bool = False) -> RunStore:
+        """Open an existing run, read-only unless ``writer``; StoreError if ``directory`` is not
+        a run directory, is damaged, or (``writer``) another process writes it. A refusal
+        leaves the directory as it was."""
         directory = Path(directory)
         path = directory / DB_NAME
         if not directory.is_dir():
             raise StoreError(f"{directory}: no such run directory")
         if not path.is_file():
             raise StoreError(f"{directory}: not a run directory (no {DB_NAME} in it)")
-        check_run_database(path)
-        return cls(directory, _connect(path, create=False))
+        with left_as_found(directory):
+            check_run_database(path)
+            if not writer:
+                return cls(directory, _connect_reader(path))
+            lock = RunLock.acquire(directory)
+            try:
+                check_whole_run(directory)
+                store = cls(directory, _connect(path, create=False), lock)
+            except BaseException:
+                lock.release()
+                raise
+        lock.sign()
+        return store
 
     def close(self) -> None:
         self._db.close()
+        if self._lock is not None:
+            self._lock.release()
+            self._lock = None
 
     def __enter__(self) -> RunStore:
         return self
@@ -232,8 +280,19 @@ class RunStore:
         return str(self.meta("config_toml"))
 
     def meta(self, key: str) -> str | None:
-        row = self._db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        with self._reading("meta"):
+            row = self._db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
         return None if row is None else str(row[0])
+
+    @contextmanager
+    def _reading(self, what: str) -> Iterator[None]:
+        """Turn a damaged database met while reading ``what`` into a StoreError naming it."""
+        try:
+            yield
+        except sqlite3.DatabaseError as error:
+            raise StoreError(
+                f"{self.directory}: the run database is damaged ({what}: {error})"
+            ) from None
 
     def set_meta(self, key: str, value: str) -> None:
         with self._db:
@@ -275,24 +334,54 @@ class RunStore:
             ) from None
 
     def individuals(self) -> list[IndividualRow]:
-        """All stored individuals, by id."""
-        cursor = self._db.execute(
-            f"SELECT {', '.join(_INDIVIDUALS.columns)} FROM individuals ORDER BY id"
-        )
-        return [_INDIVIDUALS.row(values) for values in cursor]
+        """All stored individuals, by id; StoreError naming the first damaged one."""
+        rows, problems = self.readable_individuals()
+        if problems:
+            raise StoreError(f"{self.directory}: {problems[0]}")
+        return rows
+
+    def readable_individuals(self) -> tuple[list[IndividualRow], list[str]]:
+        """The individuals that can be read, by id, and one line per row or part that cannot."""
+        return self._readable(_INDIVIDUALS)
+
+    def _readable(self, table: _Table[Row]) -> tuple[list[Row], list[str]]:
+        """The rows of ``table`` that decode, by key, and what could not be read."""
+        rows: list[Row] = []
+        problems: list[str] = []
+        key = table.columns[0]
+        try:
+            cursor = self._db.execute(
+                f"SELECT {', '.join(table.columns)} FROM {table.name} ORDER BY {key}"
+            )
+            for values in cursor:
+                try:
+                    rows.append(table.row(values))
+                except ValueError as error:
+                    problems.append(f"{table.name} row {key} {values[0]!r} is damaged: {error}")
+        except sqlite3.DatabaseError as error:
+            after = f" after {key} {getattr(rows[-1], key)}" if rows else ""
+            problems.append(f"{table.name}{after} cannot be read (damaged database: {error})")
+        return rows, problems
 
     def individual(self, individual_id: int) -> IndividualRow:
-        cursor = self._db.execute(
-            f"SELECT {', '.join(_INDIVIDUALS.columns)} FROM individuals WHERE id = ?",
-            (individual_id,),
-        )
-        values = cursor.fetchone()
+        with self._reading(f"individual {individual_id}"):
+            cursor = self._db.execute(
+                f"SELECT {', '.join(_INDIVIDUALS.columns)} FROM individuals WHERE id = ?",
+                (individual_id,),
+            )
+            values = cursor.fetchone()
         if values is None:
             raise StoreError(f"{self.directory}: no individual with id {individual_id}")
-        return _INDIVIDUALS.row(values)
+        try:
+            return _INDIVIDUALS.row(values)
+        except ValueError as error:
+            raise StoreError(
+                f"{self.directory}: individual {individual_id} is damaged: {error}"
+            ) from None
 
     def stored_ids(self) -> set[int]:
-        return {int(r[0]) for r in self._db.execute("SELECT id FROM individuals")}
+        with self._reading("individual ids"):
+            return {int(r[0]) for r in self._db.execute("SELECT id FROM individuals")}
 
     # ------------------------------------------------------------------ generations
 
@@ -301,10 +390,91 @@ class RunStore:
         self._insert(_GENERATIONS, row, f"generation {row.generation}")
 
     def generations(self) -> list[GenerationRow]:
-        cursor = self._db.execute(
-            f"SELECT {', '.join(_GENERATIONS.columns)} FROM generations ORDER BY generation"
-        )
-        return [_GENERATIONS.row(values) for values in cursor]
+        """All stored generations, in order; StoreError naming the first damaged one."""
+        rows, problems = self.readable_generations()
+        if problems:
+            raise StoreError(f"{self.directory}: {problems[0]}")
+        return rows
+
+    def readable_generations(self) -> tuple[list[GenerationRow], list[str]]:
+        """The generations that can be read, in order, and what cannot."""
+        return self._readable(_GENERATIONS)
+
+
+class RunLock:
+    """The exclusive ``flock`` on ``RUN/run.lock`` of the process writing a run.
+
+    The kernel releases it when the process ends, however it ends, so it is never stale; the
+    file (holding the writer's pid, for the message) may stay behind harmlessly.
+    """
+
+    def __init__(self, path: Path, descriptor: int) -> None:
+        self.path = path
+        self._descriptor: int | None = descriptor
+
+    @classmethod
+    def acquire(cls, directory: Path) -> RunLock:
+        """The lock of ``directory``'s run; StoreError at once if another process holds it."""
+        path = directory / LOCK_NAME
+        try:
+            descriptor = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as error:
+            raise StoreError(f"{directory}: cannot lock the run ({error.strerror})") from None
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(descriptor, 32, 0).decode(errors="replace").strip() or "?"
+            os.close(descriptor)
+            raise StoreError(
+                f"{directory}: another process (pid {holder}) is writing this run; "
+                "wait for it to end"
+            ) from None
+        return cls(path, descriptor)
+
+    def sign(self) -> None:
+        """Write this process's pid into the lock file (once the run is accepted for writing,
+        so a refusal leaves the file as it was)."""
+        if self._descriptor is not None:
+            os.ftruncate(self._descriptor, 0)
+            os.pwrite(self._descriptor, f"{os.getpid()}\n".encode(), 0)
+
+    def release(self) -> None:
+        if self._descriptor is not None:
+            os.close(self._descriptor)  # closing the only descriptor drops the flock
+            self._descriptor = None
+
+
+@contextmanager
+def left_as_found(directory: Path) -> Iterator[None]:
+    """On an error inside, remove the side files (:data:`_SIDE_FILES`) that were not there
+    before, so a refused run directory is left exactly as it was."""
+    before = {name for name in _SIDE_FILES if (directory / name).exists()}
+    try:
+        yield
+    except BaseException:
+        for name in _SIDE_FILES:
+            if name not in before:
+                (directory / name).unlink(missing_ok=True)
+        raise
+
+
+def check_whole_run(directory: Path) -> None:
+    """StoreError naming the run and the damage unless every page and row of its database reads
+    (SQLite's ``quick_check``, then every row decoded); read-only."""
+    store = RunStore(directory, _connect_read_only(directory / DB_NAME))
+    try:
+        with store._reading("integrity check"):
+            problems = [str(r[0]) for r in store._db.execute("PRAGMA quick_check").fetchall()]
+        if problems != ["ok"]:
+            raise StoreError(
+                f"{directory}: the run database is damaged ({'; '.join(problems[:3])})"
+            )
+        for readable in (store.readable_individuals, store.readable_generations):
+            _, damaged = readable()
+            if damaged:
+                raise StoreError(f"{directory}: {damaged[0]}")
+    finally:
+        store.close()
 
 
 def check_new_run_directory(directory: Path) -> None:
@@ -317,7 +487,8 @@ def check_new_run_directory(directory: Path) -> None:
     if directory.exists() and not directory.is_dir():
         raise StoreError(f"{directory}: exists and is not a directory")
     if directory.is_dir() and any(
-        not p.name.startswith(f".{DB_NAME}.new") for p in directory.iterdir()
+        not p.name.startswith(f".{DB_NAME}.new") and p.name != LOCK_NAME
+        for p in directory.iterdir()
     ):
         raise StoreError(f"{directory}: not empty and not a run directory; choose another --run")
 
@@ -329,9 +500,9 @@ def check_run_database(path: Path) -> None:
     is refused without being changed.
     """
     try:
-        connection = sqlite3.connect(_uri(path, "ro"), uri=True, timeout=30.0)
-    except sqlite3.OperationalError as error:
-        raise StoreError(f"{path}: cannot open the database ({error})") from None
+        connection = _connect_read_only(path)
+    except sqlite3.DatabaseError as error:
+        raise StoreError(f"{path}: not a run database ({error})") from None
     try:
         rows = dict(connection.execute("SELECT key, value FROM meta").fetchall())
     except sqlite3.DatabaseError as error:
@@ -356,6 +527,30 @@ def _fsync_directory(directory: Path) -> None:
         os.fsync(descriptor)
     finally:
         os.close(descriptor)
+
+
+def _connect_reader(path: Path) -> sqlite3.Connection:
+    """A connection for reading: a normal one where the storage is writable (its close tidies
+    the WAL files away, as a writer's does), else a read-only one."""
+    try:
+        return _connect(path, create=False)
+    except (StoreError, sqlite3.OperationalError):
+        return _connect_read_only(path)
+
+
+def _connect_read_only(path: Path) -> sqlite3.Connection:
+    """A read-only connection; on read-only storage, where SQLite cannot make the WAL's shared
+    memory file, one that treats the file as immutable."""
+    connection = sqlite3.connect(_uri(path, "ro"), uri=True, timeout=30.0)
+    try:
+        connection.execute("SELECT count(*) FROM sqlite_master").fetchone()
+        return connection
+    except sqlite3.OperationalError:
+        connection.close()
+    try:
+        return sqlite3.connect(_uri(path, "ro") + "&immutable=1", uri=True, timeout=30.0)
+    except sqlite3.OperationalError as error:
+        raise StoreError(f"{path}: cannot open the database ({error})") from None
 
 
 def _connect(path: Path, *, create: bool = True) -> sqlite3.Connection:
@@ -387,13 +582,17 @@ def open_run(directory: str | Path) -> Iterator[RunStore]:
 __all__ = [
     "CONFIG_NAME",
     "DB_NAME",
+    "LOCK_NAME",
     "RRD_NAME",
     "SCHEMA_VERSION",
     "GenerationRow",
     "IndividualRow",
+    "RunLock",
     "RunStore",
     "StoreError",
     "check_new_run_directory",
     "check_run_database",
+    "check_whole_run",
+    "left_as_found",
     "open_run",
 ]

@@ -8,7 +8,9 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   it, else ``spawn``: never plain ``fork``, which is unsafe once the parent runs threads (Rich's
   progress bar, Dask's event loop). When a worker dies (segfault, OOM kill, ``kill -9``) the pool
   breaks; the executor then builds a new pool and resubmits every task that had not finished, up
-  to ``retries`` times per task.
+  to ``retries`` times per task. The death of the forkserver itself is the same: the pool breaks,
+  the next pool starts a new forkserver; a pool that cannot start its processes is rebuilt a few
+  times and then fails the task with :class:`ExecutorError`, so no helper's death hangs a run.
 * ``kind="dask"``: a :class:`DaskExecutor` around ``distributed.Client(scheduler)``, or around a
   ``LocalCluster`` of ``workers`` single-threaded worker processes when no scheduler address is
   given. Tasks are submitted with ``pure=False`` (every evaluation runs, none is deduplicated) and
@@ -29,11 +31,14 @@ pass ``--executor dask --scheduler tcp://10.0.0.5:8786``. On a SLURM cluster, da
 
 from __future__ import annotations
 
+import functools
 import logging
 import multiprocessing
 import os
 import queue
+import re
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -47,6 +52,9 @@ ExecutorKind = Literal["local", "dask"]
 EXECUTOR_KINDS: tuple[str, ...] = ("local", "dask")
 DEFAULT_RETRIES = 3
 """How many times a task is resubmitted after its worker died, before its future fails."""
+CONNECT_TIMEOUT_S = 5.0
+"""How long a Dask scheduler address may take to answer before the command gives up."""
+_ADDRESS = re.compile(r"^(tcp|tls|ws|wss|inproc)://[^\s/:]+(:\d{1,5})$")
 
 
 class ExecutorError(TolError):
@@ -92,7 +100,19 @@ def make_executor(
         return RetryingProcessPool(workers or default_workers(), retries=retries)
     if scheduler is not None and workers is not None:
         raise ExecutorError("give either a Dask scheduler address or a number of workers, not both")
+    if scheduler is not None:
+        check_scheduler_address(scheduler)
     return DaskExecutor(scheduler=scheduler, workers=workers, retries=retries)
+
+
+def check_scheduler_address(address: str) -> None:
+    """ExecutorError unless ``address`` looks like ``tcp://HOST:PORT`` (port 1-65535)."""
+    match = _ADDRESS.match(address)
+    port = int(match.group(2)[1:]) if match else 0
+    if match is None or not 1 <= port <= 65535:
+        raise ExecutorError(
+            f"Dask scheduler address {address!r} is not of the form tcp://HOST:PORT"
+        )
 
 
 def open_executor(
@@ -105,10 +125,7 @@ def open_executor(
     """
     if kind == "local" and workers == 1 and scheduler is None:
         return nullcontext(None)
-    try:
-        return make_executor(kind, workers=workers, scheduler=scheduler)
-    except (OSError, TimeoutError) as error:
-        raise ExecutorError(f"cannot reach the Dask scheduler {scheduler}: {error}") from None
+    return make_executor(kind, workers=workers, scheduler=scheduler)
 
 
 @dataclass(kw_only=True)
@@ -162,16 +179,26 @@ class RetryingProcessPool(Executor):
         return task.outer
 
     def _launch(self, task: _Task) -> None:
-        """Submit ``task`` to the current pool (rebuilding it first if it is already broken)."""
-        with self._lock:
-            try:
-                inner = self._pool.submit(task.fn, *task.args, **task.kwargs)
-            except BrokenProcessPool:
-                self._rebuild(self.pool_generation)
-                inner = self._pool.submit(task.fn, *task.args, **task.kwargs)
-            generation = self.pool_generation
-            task.inner = inner
-        inner.add_done_callback(lambda done: self._on_inner_done(task, generation, done))
+        """Submit ``task`` to the current pool, rebuilding it while it is broken or cannot start
+        its processes (a dead forkserver makes ``submit`` itself fail); after ``retries``
+        failed rebuilds the task's future fails with an ExecutorError, never a hang."""
+        error: BaseException | None = None
+        for attempt in range(self.retries + 1):
+            with self._lock:
+                try:
+                    inner = self._pool.submit(task.fn, *task.args, **task.kwargs)
+                except (BrokenProcessPool, OSError, EOFError) as failure:
+                    error = failure
+                    self._rebuild(self.pool_generation)
+                else:
+                    generation = self.pool_generation
+                    task.inner = inner
+                    inner.add_done_callback(
+                        functools.partial(self._on_inner_done, task, generation)
+                    )
+                    return
+            time.sleep(0.05 * (attempt + 1))
+        _settle(task.outer, error=ExecutorError(f"cannot start worker processes ({error!r})"))
 
     def _on_inner_done(self, task: _Task, generation: int, inner: Future[Any]) -> None:
         if task.outer.done():
@@ -183,6 +210,11 @@ class RetryingProcessPool(Executor):
         if isinstance(error, BrokenProcessPool) and task.failures < self.retries:
             task.failures += 1
             self._broken.put((task, generation))  # resubmitted by the supervisor thread
+        elif isinstance(error, BrokenProcessPool):
+            _settle(task.outer, error=ExecutorError(
+                f"worker processes died {task.failures + 1} times while running one task "
+                "(out of memory? killed?); the run can be resumed"
+            ))
         elif error is not None:
             _settle(task.outer, error=error)
         else:
@@ -197,7 +229,10 @@ class RetryingProcessPool(Executor):
                     _settle(task.outer, error=RuntimeError("executor shut down before the retry"))
                     continue
                 self._rebuild(generation)
+            try:
                 self._launch(task)
+            except Exception as error:  # the supervisor never dies: the task fails instead
+                _settle(task.outer, error=error)
 
     def _rebuild(self, broken_generation: int) -> None:
         """Replace the pool if it is still the one of ``broken_generation``."""
@@ -223,6 +258,19 @@ class RetryingProcessPool(Executor):
         pool.shutdown(wait=wait, cancel_futures=cancel_futures)
         if wait:
             self._supervisor.join()
+
+
+def _connect_client(distributed: Any, scheduler: str) -> Any:
+    """A client of the scheduler at ``scheduler``; ExecutorError within
+    :data:`CONNECT_TIMEOUT_S` if nothing answers there."""
+    try:
+        return distributed.Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+    except Exception as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise ExecutorError(
+            f"cannot reach the Dask scheduler {scheduler} within {CONNECT_TIMEOUT_S:g} s "
+            f"({reason})"
+        ) from None
 
 
 def _settle(future: Future[Any], *, result: Any = None, error: BaseException | None = None) -> None:
@@ -264,7 +312,7 @@ class DaskExecutor(Executor):
             )
             self.client: Any = distributed.Client(self.cluster)
         else:
-            self.client = distributed.Client(scheduler)
+            self.client = _connect_client(distributed, scheduler)
         self._executor: Executor = self.client.get_executor(pure=False, retries=retries)
         self._closed = False
 
@@ -282,12 +330,14 @@ class DaskExecutor(Executor):
 
 
 __all__ = [
+    "CONNECT_TIMEOUT_S",
     "DEFAULT_RETRIES",
     "EXECUTOR_KINDS",
     "DaskExecutor",
     "ExecutorError",
     "ExecutorKind",
     "RetryingProcessPool",
+    "check_scheduler_address",
     "default_workers",
     "make_executor",
     "open_executor",

@@ -21,15 +21,21 @@ def run_summary(store: RunStore) -> dict[str, Any]:
     ``initial_fitness`` (its born brain's), ``evaluations``, ``curve``, ``reason``, ``wall_s``,
     ``born_at`` (Unix s) and ``descriptors``; each generation ``generation``, ``births``,
     ``evaluations`` (cumulative), ``best``, ``mean``, ``median``, ``diversity``, ``best_id`` and
-    ``population`` (ids alive after it).
+    ``population`` (ids alive after it). Rows of a damaged database that cannot be read are
+    left out and listed in ``damaged`` (one line each; the key is there only when some are).
     """
     config = parse_config(store.config_toml, source=f"{store.directory}/config")
-    return {
+    individuals, damaged = store.readable_individuals()
+    generations, damaged_generations = store.readable_generations()
+    summary: dict[str, Any] = {
         "run": str(store.directory),
         "config": experiment_identity(config),
-        "individuals": [individual_summary(row) for row in store.individuals()],
-        "generations": [generation_summary(row) for row in store.generations()],
+        "individuals": [individual_summary(row) for row in individuals],
+        "generations": [generation_summary(row) for row in generations],
     }
+    if damaged or damaged_generations:
+        summary["damaged"] = [*damaged, *damaged_generations]
+    return summary
 
 
 def individual_summary(row: IndividualRow) -> dict[str, Any]:

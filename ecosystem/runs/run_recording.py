@@ -95,12 +95,20 @@ def replay_individual(store: RunStore, row: IndividualRow, path: str | Path) -> 
     from ecosystem.runs.recorder import RerunRecorder
 
     config = parse_config(store.config_toml, source=f"{store.directory}/config")
-    with RerunRecorder(path, recording_id=f"{store.directory.name}-individual-{row.id}") as rec:
-        recorder = _PrefixedRecorder(rec, "episode", _genome_text(row))
-        _, outcome = replay_outcome(row, config, recorder=recorder)
-        if row.curve:
-            rec.log_series("episode/learning_curve", row.curve, timeline="evaluation",
-                           name="fitness")
+    existed = Path(path).exists()
+    try:
+        with RerunRecorder(path, recording_id=f"{store.directory.name}-individual-{row.id}") as rec:
+            recorder = _PrefixedRecorder(rec, "episode", _genome_text(row))
+            _, outcome = replay_outcome(row, config, recorder=recorder)
+            if row.curve:
+                rec.log_series("episode/learning_curve", row.curve, timeline="evaluation",
+                               name="fitness")
+    except BaseException as error:
+        if not existed:  # a refused replay leaves no partial recording behind
+            Path(path).unlink(missing_ok=True)
+        if isinstance(error, StoreError) and str(store.directory) not in str(error):
+            raise StoreError(f"{store.directory}: {error}") from None
+        raise
     return {
         "id": row.id,
         "stored_fitness": row.fitness,

@@ -116,7 +116,7 @@ def test_bad_genomes_exit_2_with_one_line(
         (("body", "missing.json"), "does not exist"),
         (("random-body", "--family", "lego", "--seed", "1"), "unknown body family 'lego'"),
         (("random-body", "--family", "robogen", "--seed", "1", "--max-modules", "0"),
-         "--max-modules: must be an integer >= 1"),
+         "--max-modules: must be an integer in [1, 1,000,000]"),
     ],
 )
 def test_bad_arguments_exit_2_with_one_line(

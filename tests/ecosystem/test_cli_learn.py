@@ -78,8 +78,8 @@ def write_json(path: Path, data: object) -> Path:
     ("argv", "message"),
     [
         (["gecko", "--learner", "no-such-learner"], "no-such-learner"),
-        (["gecko", "--evaluations", "0"], "--evaluations: must be an integer >= 1"),
-        (["gecko", "--evaluations", "-5"], "--evaluations: must be an integer >= 1"),
+        (["gecko", "--evaluations", "0"], "--evaluations: must be an integer in [1, 1,000,000]"),
+        (["gecko", "--evaluations", "-5"], "--evaluations: must be an integer in [1, 1,000,000]"),
         (["gecko", "--seconds", "0"], "--seconds: must be a finite number > 0"),
         (["no-such-body"], "unknown body 'no-such-body'"),
         (["gecko", "--brain", "no-such-brain"], "no-such-brain"),

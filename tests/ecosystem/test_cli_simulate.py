@@ -121,4 +121,4 @@ def test_unwritable_recording_is_one_line_and_exit_2(
     for target in (blocker / "x.rrd", tmp_path):  # under a file; a directory
         code, stdout, stderr = simulate(capsys, "gecko", "--seconds", "0.1", "--rrd", str(target))
         assert code == 2 and stdout == "" and stderr.count("\n") == 1
-        assert f"--rrd {target}: cannot write it" in stderr
+        assert f"--rrd {target}: cannot write" in stderr

@@ -61,7 +61,7 @@ def test_toml_round_trip_of_a_modified_config() -> None:
         ("[episode]\nseconds = 'long'\n", "key 'episode.seconds' must be a number"),
         ("[experiment]\ninheritance = 'lysenko'\n", "key 'experiment.inheritance' must be one of"),
         ("[population]\nscheme = 'comma'\nmu = 5\noffspring = 3\n", "key 'population.offspring'"),
-        ("[population]\nmu = 0\n", "key 'population.mu' must be at least 1"),
+        ("[population]\nmu = 0\n", "key 'population.mu' must be in [1, 10,000]"),
         ("[brain]\nmutation_rate = 1.5\n", "key 'brain.mutation_rate' must be a probability"),
         ("[recording]\nrrd = 1\n", "key 'recording.rrd' must be true or false"),
         ("[population\nmu = 3\n", "malformed TOML"),

@@ -76,7 +76,7 @@ def reference_run(tiny_config: Path, tmp_path_factory: pytest.TempPathFactory) -
 
 def test_run_directory_holds_config_database_and_recording(reference_run: Path) -> None:
     names = sorted(p.name for p in reference_run.iterdir() if not p.name.endswith(("wal", "shm")))
-    assert names == ["config.toml", "run.rrd", "run.sqlite"]
+    assert names == ["config.toml", "run.lock", "run.rrd", "run.sqlite"]
     individuals, generations = essence(reference_run)
     assert [i[0] for i in individuals] == list(range(1, 7))
     assert [g[0] for g in generations] == [0, 1, 2]

@@ -78,7 +78,7 @@ def test_killed_worker_task_is_retried(tmp_path: Path) -> None:
 def test_task_that_always_kills_its_worker_fails_after_the_retries() -> None:
     with RetryingProcessPool(1, retries=1) as pool:
         future = pool.submit(always_die, 1)
-        with pytest.raises(Exception, match=r"terminated abruptly|process pool"):
+        with pytest.raises(Exception, match=r"worker processes died \d+ times"):
             future.result(timeout=60)
         assert pool.submit(seeded_draw, 3).result(timeout=60) == seeded_draw(3)
         assert pool.pool_generation == 2  # the first death and the one retry each broke a pool

@@ -129,7 +129,7 @@ def test_tol_locokit_learn_json() -> None:
 
 def test_tol_locokit_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["locokit", "failure", "--iterations", "0"]) == 2
-    assert "--iterations must be >= 1" in capsys.readouterr().err
+    assert "argument --iterations: must be an integer in [1, 1,000,000]" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

@@ -144,7 +144,7 @@ def test_a_create_killed_before_the_rename_leaves_no_run(tmp_path: Path) -> None
     with RunStore.create(directory, config_toml="x") as store:
         assert store.config_toml == "x"
     assert sorted(p.name for p in directory.iterdir() if "wal" not in p.name
-                  and "shm" not in p.name) == ["config.toml", "run.sqlite"]
+                  and "shm" not in p.name) == ["config.toml", "run.lock", "run.sqlite"]
 
 
 WRITER = """
