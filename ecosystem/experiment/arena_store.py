@@ -158,7 +158,11 @@ class ArenaStore:
         if not (path / DB_NAME).is_file():
             raise StoreError(f"{path}: no arena run here (no {DB_NAME})")
         store = cls._open(path, write=write)
-        kind = store.meta().get("kind")
+        try:
+            kind = store.meta().get("kind")
+        except sqlite3.DatabaseError as error:
+            store.close()
+            raise StoreError(f"{path / DB_NAME}: damaged database ({error})") from None
         if kind != "arena":
             store.close()
             raise StoreError(f"{path}: not an arena run (kind {kind!r})")

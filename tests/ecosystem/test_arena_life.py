@@ -159,3 +159,20 @@ def test_an_arena_of_cppn_grown_bodies_lives_and_breeds(tmp_path: Path) -> None:
     assert summary.finished and summary.births == 1
     _, individuals, _ = _stored(tmp_path / "r")
     assert all('"cppn-body"' in row.body_genome for row in individuals)
+
+
+def test_a_damaged_checkpoint_is_a_store_error_and_the_run_is_left_as_it_was(
+    tmp_path: Path,
+) -> None:
+    import sqlite3
+
+    from ecosystem.experiment.store import StoreError
+
+    run_arena(_config(), tmp_path / "run", until_s=5.0)
+    database = tmp_path / "run" / "arena.sqlite"
+    with sqlite3.connect(database) as connection:
+        connection.execute("UPDATE checkpoints SET state = ?", (b"\x80\x05garbage",))
+    events_before = _stored(tmp_path / "run")[0]
+    with pytest.raises(StoreError, match="checkpoint at .* cannot be read"):
+        run_arena(None, tmp_path / "run", resume=True)
+    assert _stored(tmp_path / "run")[0] == events_before

@@ -91,3 +91,11 @@ def test_one_writer_at_a_time_and_a_killed_writer_leaves_no_lock(tmp_path: Path)
     holder.kill()
     holder.join()
     ArenaStore.open(tmp_path / "run", write=True).close()
+
+
+def test_a_damaged_database_is_a_store_error_naming_it(tmp_path: Path) -> None:
+    ArenaStore.create(tmp_path / "run", "").close()
+    database = tmp_path / "run" / "arena.sqlite"
+    database.write_bytes(b"this is not a database" * 100)
+    with pytest.raises(StoreError, match="damaged database"):
+        ArenaStore.open(tmp_path / "run")

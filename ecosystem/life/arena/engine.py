@@ -42,7 +42,7 @@ import numpy as np
 from brains.base import Controller
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.arena_store import ArenaEvent, ArenaIndividual, ArenaStore, CensusRow
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.store import IndividualRow, StoreError
 from ecosystem.life.arena.autonomous import AutonomousReproduction
 from ecosystem.life.arena.central import CentralSelection
 from ecosystem.life.arena.placement import Placement, place
@@ -139,8 +139,13 @@ class Arena:
             if config is None:
                 raise TolError(f"{store.directory}: no checkpoint to resume from")
             return cls.new(config, store=store, observer=observer)
-        _, _, blob = checkpoint
-        state: ArenaState = pickle.loads(blob)
+        time_s, _, blob = checkpoint
+        try:
+            state: ArenaState = pickle.loads(blob)
+        except Exception as error:  # a damaged blob can fail in any unpickling step
+            raise StoreError(
+                f"{store.directory}: the checkpoint at {time_s:g} s cannot be read ({error})"
+            ) from None
         if config is not None:
             state.config = config
         world = ArenaWorld(arena_settings(state.config))
