@@ -173,6 +173,6 @@ def test_a_damaged_checkpoint_is_a_store_error_and_the_run_is_left_as_it_was(
     with sqlite3.connect(database) as connection:
         connection.execute("UPDATE checkpoints SET state = ?", (b"\x80\x05garbage",))
     events_before = _stored(tmp_path / "run")[0]
-    with pytest.raises(StoreError, match="checkpoint at .* cannot be read"):
+    with pytest.raises(StoreError, match=r"checkpoint at .* cannot be read"):
         run_arena(None, tmp_path / "run", resume=True)
     assert _stored(tmp_path / "run")[0] == events_before
