@@ -117,7 +117,7 @@ class ArenaRecordingSection:
     simulated time (a divisor of the check rate, 10 Hz)."""
 
     rrd: bool = True
-    sample_hz: float = 5.0
+    sample_hz: float = 2.0
 
 
 @dataclass(frozen=True, kw_only=True)
