@@ -114,6 +114,31 @@ class ArenaSnapshot:
     robots: list[RobotRecord]
 
 
+@dataclass(frozen=True, eq=False)
+class _Drive:
+    """What a control step of one robot sends and reads, prepared once per built body."""
+
+    body_id: int
+    joints: list[int]
+    read: list[int]
+    """Active joints, then passive ones (read for the checks only)."""
+    forces: list[float]
+    gains: list[float]
+    zeros: list[float]
+
+    @property
+    def n(self) -> int:
+        return len(self.joints)
+
+    @classmethod
+    def of(cls, body: BuiltBody, position_gain: float) -> _Drive:
+        joints = list(body.joint_indices)
+        return cls(body_id=body.body_id, joints=joints,
+                   read=joints + list(body.passive_joint_indices),
+                   forces=list(body.max_torques_nm), gains=[position_gain] * len(joints),
+                   zeros=[0.0] * len(joints))
+
+
 @dataclass(eq=False)
 class ArenaRobot:
     """A robot living in the arena (mutable; owned by its :class:`ArenaWorld`)."""
@@ -121,6 +146,7 @@ class ArenaRobot:
     key: int
     plan: BodyPlan
     body: BuiltBody
+    drive: _Drive
     controller: Controller | None = None
     clock_s: float = 0.0
     """Time since its current controller was set (s); the controller's ``time_s``."""
@@ -164,7 +190,7 @@ class ArenaWorld:
             raise SimError(f"robot {key} at ({x_m:.3f}, {y_m:.3f}) m is outside the arena")
         body = build_body(self.world, plan, position_gain=self.settings.episode.position_gain)
         self._place(body, x_m, y_m, yaw_rad)
-        robot = ArenaRobot(key=key, plan=plan, body=body)
+        robot = ArenaRobot(key=key, plan=plan, body=body, drive=self._drive(body))
         robot.settle_left_s = self.settings.episode.settle_s
         robot.up_local = _up_in_inertial_frame(body)
         robot.position_m = robot.last_check_position_m = self._base_position(robot)
@@ -205,38 +231,39 @@ class ArenaWorld:
         at this step, as (key, reason), in key order (still in the world: the caller removes
         them)."""
         failed = []
+        limit = self.settings.episode.exploding_joint_speed_rad_s
+        period = self.control_period_s
         for key, robot in self.robots.items():
-            reason = self._control(robot)
+            reason = self._control(robot, period, limit)
             if reason != OK:
                 failed.append((key, reason))
         self.world.step(self.settings.episode.steps_per_control)
         self.step_index += 1
-        self.time_s = self.step_index * self.control_period_s
+        self.time_s = self.step_index * period
         if self.step_index % self.settings.episode.controls_per_check == 0:
             failed.extend(self._check_bases({key for key, _ in failed}))
         return sorted(failed)
 
-    def _control(self, robot: ArenaRobot) -> str:
-        """Read, check and command one robot's joints; its reason (``"ok"`` if valid)."""
-        episode = self.settings.episode
-        pb, client = self.world.pybullet, self.world.client
-        body = robot.body
-        joints = list(body.joint_indices)
-        read = joints + list(body.passive_joint_indices)
-        period = self.control_period_s
-        if read:
-            states = pb.getJointStates(body.body_id, read, physicsClientId=client)
+    def _control(self, robot: ArenaRobot, period: float, limit: float) -> str:
+        """Read, check and command one robot's joints; its reason (``"ok"`` if valid).
+
+        Lean on purpose (it runs for every robot at 60 Hz): one ``getJointStates`` and one
+        ``setJointMotorControlArray`` call, checks on Python floats, the robot's lists prepared
+        once (:class:`_Drive`)."""
+        pb, client, drive = self.world.pybullet, self.world.client, robot.drive
+        if drive.read:
+            states = pb.getJointStates(drive.body_id, drive.read, physicsClientId=client)
             angle_list = [state[0] for state in states]
             velocity_list = [state[1] for state in states]
             finite = math.isfinite(sum(angle_list) + sum(velocity_list))
             fastest = max(map(abs, velocity_list)) if finite else 0.0
-            if not (finite and fastest <= episode.exploding_joint_speed_rad_s):
+            if not (finite and fastest <= limit):
                 return self._invalid(0.0, 0.0, fastest, finite)
-        if not joints:
+        n = drive.n
+        if not n:
             robot.settle_left_s -= period
             return OK
-        if robot.settled and robot.controller is not None:
-            n = len(joints)
+        if robot.settle_left_s <= 0.0 and robot.controller is not None:
             sensors = Sensors(
                 time_s=robot.clock_s,
                 joint_angles_rad=np.array(angle_list[:n]),
@@ -253,11 +280,10 @@ class ArenaWorld:
                 return self._invalid(0.0, 0.0, 0.0, False)
         else:
             robot.settle_left_s -= period
-            target_list = [0.0] * len(joints)
+            target_list = drive.zeros
         pb.setJointMotorControlArray(
-            body.body_id, joints, pb.POSITION_CONTROL, targetPositions=target_list,
-            forces=list(body.max_torques_nm), positionGains=[episode.position_gain] * len(joints),
-            physicsClientId=client,
+            drive.body_id, drive.joints, pb.POSITION_CONTROL, targetPositions=target_list,
+            forces=drive.forces, positionGains=drive.gains, physicsClientId=client,
         )
         return OK
 
@@ -342,7 +368,8 @@ class ArenaWorld:
             body = build_body(self.world, record.plan, position_gain=episode.position_gain)
             _set_state(self.world, body, record.state)
             robot = ArenaRobot(
-                key=record.key, plan=record.plan, body=body, controller=record.controller,
+                key=record.key, plan=record.plan, body=body, drive=self._drive(body),
+                controller=record.controller,
                 clock_s=record.clock_s, settle_left_s=record.settle_left_s,
                 upside_down_s=record.upside_down_s, position_m=record.state.base_position_m,
                 last_check_position_m=record.last_check_position_m,
@@ -389,6 +416,9 @@ class ArenaWorld:
         yaw = (0.0, 0.0, math.sin(0.5 * yaw_rad), math.cos(0.5 * yaw_rad))
         turned = self.world.call("multiplyTransforms", [0, 0, 0], yaw, [0, 0, 0], orientation)[1]
         self.world.call("resetBasePositionAndOrientation", body.body_id, moved, turned)
+
+    def _drive(self, body: BuiltBody) -> _Drive:
+        return _Drive.of(body, self.settings.episode.position_gain)
 
     def _base_position(self, robot: ArenaRobot) -> tuple[float, float, float]:
         position, _ = self.world.call("getBasePositionAndOrientation", robot.body.body_id)
