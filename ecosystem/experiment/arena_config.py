@@ -42,10 +42,12 @@ from ecosystem.experiment.config import (
     _plain,
     _require,
     _require_probability,
-    _section_from_dict,
-    _toml_value,
     check_components,
+    overridden,
     parse_toml,
+    read_config_text,
+    sections_from_tables,
+    tables_to_toml,
 )
 
 Scheme = Literal["central", "autonomous"]
@@ -163,12 +165,7 @@ RUNTIME_SECTIONS = frozenset({"recording"})
 
 def load_arena_config(path: str | Path) -> ArenaConfig:
     """Read and validate an arena TOML file."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
-    return parse_arena_config(text, source=str(path))
+    return parse_arena_config(read_config_text(path), source=str(path))
 
 
 def parse_arena_config(text: str, source: str = "<string>") -> ArenaConfig:
@@ -177,16 +174,7 @@ def parse_arena_config(text: str, source: str = "<string>") -> ArenaConfig:
 
 def arena_config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> ArenaConfig:
     """Build and validate an arena config from nested tables (as TOML gives them)."""
-    sections: dict[str, Any] = {}
-    for name, table in data.items():
-        if name not in ARENA_SECTIONS:
-            raise ConfigError(
-                f"{source}: unknown section {name!r} (known: {', '.join(ARENA_SECTIONS)})"
-            )
-        if not isinstance(table, dict):
-            raise ConfigError(f"{source}: {name!r} must be a table ([{name}])")
-        sections[name] = _section_from_dict(ARENA_SECTIONS[name], name, table, source)
-    config = ArenaConfig(**sections)
+    config = ArenaConfig(**sections_from_tables(data, ARENA_SECTIONS, source))
     validate_arena(config, source)
     return config
 
@@ -284,12 +272,7 @@ def with_arena_overrides(
     config: ArenaConfig, overrides: Mapping[str, Any], source: str = "command line"
 ) -> ArenaConfig:
     """A copy of ``config`` with dotted keys (``"central.births"``) replaced, then validated."""
-    data = arena_config_to_dict(config)
-    for dotted, value in overrides.items():
-        section, _, key = dotted.partition(".")
-        if section not in data or not key:
-            raise ConfigError(f"{source}: unknown key {dotted!r}")
-        data[section][key] = value
+    data = overridden(arena_config_to_dict(config), overrides, source)
     return arena_config_from_dict(data, source)
 
 
@@ -308,12 +291,7 @@ def arena_identity(config: ArenaConfig) -> dict[str, dict[str, Any]]:
 
 def arena_config_to_toml(config: ArenaConfig) -> str:
     """TOML text that :func:`parse_arena_config` reads back to an equal config."""
-    lines: list[str] = []
-    for section, table in arena_config_to_dict(config).items():
-        lines.append(f"[{section}]")
-        lines.extend(f"{key} = {_toml_value(value)}" for key, value in table.items())
-        lines.append("")
-    return "\n".join(lines)
+    return tables_to_toml(arena_config_to_dict(config))
 
 
 __all__ = [

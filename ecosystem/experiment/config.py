@@ -202,12 +202,15 @@ RUNTIME_SECTIONS = frozenset({"execution", "recording"})
 
 def load_config(path: str | Path) -> EvolveConfig:
     """Read and validate an experiment TOML file."""
-    path = Path(path)
+    return parse_config(read_config_text(path), source=str(path))
+
+
+def read_config_text(path: str | Path) -> str:
+    """The text of a config file; ConfigError naming it if it cannot be read."""
     try:
-        text = path.read_text(encoding="utf-8")
+        return Path(path).read_text(encoding="utf-8")
     except OSError as error:
         raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
-    return parse_config(text, source=str(path))
 
 
 def parse_config(text: str, source: str = "<string>") -> EvolveConfig:
@@ -228,19 +231,27 @@ def parse_toml(text: str, source: str) -> dict[str, Any]:
 
 def config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> EvolveConfig:
     """Build and validate a config from nested tables (as TOML gives them)."""
-    sections: dict[str, Any] = {}
+    config = EvolveConfig(**sections_from_tables(data, SECTIONS, source))
+    validate(config, source)
+    return config
+
+
+def sections_from_tables(
+    data: Mapping[str, Any], sections: Mapping[str, type], source: str
+) -> dict[str, Any]:
+    """Each table of ``data`` as its section's dataclass; ConfigError naming an unknown section,
+    a table that is not one, or a bad key."""
+    built: dict[str, Any] = {}
     for section_name, table in data.items():
-        if section_name not in SECTIONS:
+        if section_name not in sections:
             raise ConfigError(
-                f"{source}: unknown section {section_name!r} (known: {', '.join(SECTIONS)})"
+                f"{source}: unknown section {section_name!r} (known: {', '.join(sections)})"
             )
         if not isinstance(table, dict):
             raise ConfigError(f"{source}: {section_name!r} must be a table ([{section_name}])")
-        section_class = SECTIONS[section_name]
-        sections[section_name] = _section_from_dict(section_class, section_name, table, source)
-    config = EvolveConfig(**sections)
-    validate(config, source)
-    return config
+        built[section_name] = _section_from_dict(sections[section_name], section_name, table,
+                                                 source)
+    return built
 
 
 def section_keys(name: str) -> tuple[str, ...]:
@@ -456,13 +467,19 @@ def with_overrides(
     config: EvolveConfig, overrides: Mapping[str, Any], source: str = "command line"
 ) -> EvolveConfig:
     """A copy of ``config`` with dotted keys (``"experiment.seed"``) replaced, then validated."""
-    data = config_to_dict(config)
+    return config_from_dict(overridden(config_to_dict(config), overrides, source), source)
+
+
+def overridden(
+    data: dict[str, dict[str, Any]], overrides: Mapping[str, Any], source: str
+) -> dict[str, dict[str, Any]]:
+    """``data`` (nested tables) with dotted keys replaced; ConfigError for an unknown section."""
     for dotted, value in overrides.items():
         section, _, key = dotted.partition(".")
         if section not in data or not key:
             raise ConfigError(f"{source}: unknown key {dotted!r}")
         data[section][key] = value
-    return config_from_dict(data, source)
+    return data
 
 
 def parse_assignment(text: str) -> tuple[str, Any]:
@@ -518,8 +535,13 @@ def identity_differences(a: EvolveConfig, b: EvolveConfig) -> list[str]:
 
 def config_to_toml(config: EvolveConfig) -> str:
     """TOML text that :func:`parse_config` reads back to an equal config."""
+    return tables_to_toml(config_to_dict(config))
+
+
+def tables_to_toml(tables: Mapping[str, Mapping[str, Any]]) -> str:
+    """TOML text of nested plain tables (one ``[section]`` each)."""
     lines: list[str] = []
-    for section, table in config_to_dict(config).items():
+    for section, table in tables.items():
         lines.append(f"[{section}]")
         lines.extend(f"{key} = {_toml_value(value)}" for key, value in table.items())
         lines.append("")
@@ -569,10 +591,14 @@ __all__ = [
     "experiment_identity",
     "identity_differences",
     "load_config",
+    "overridden",
     "parse_assignment",
     "parse_config",
     "parse_toml",
+    "read_config_text",
     "section_keys",
+    "sections_from_tables",
+    "tables_to_toml",
     "validate",
     "with_overrides",
 ]
