@@ -3,6 +3,7 @@ input."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -241,3 +242,50 @@ def test_default_evolve_with_no_arguments_improves(tmp_path: Path,
     assert len(generations) == 6
     assert generations[-1].mean > generations[0].mean
     assert generations[-1].best > generations[0].best
+
+
+def _descendants(pid: int) -> list[int]:
+    """Every process below ``pid`` (the pool's forkserver and its workers), from /proc."""
+    found, queue = [], [pid]
+    while queue:
+        parent = queue.pop()
+        try:
+            text = Path(f"/proc/{parent}/task/{parent}/children").read_text()
+        except OSError:
+            continue
+        children = [int(c) for c in text.split()]
+        found.extend(children)
+        queue.extend(children)
+    return found
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_helper_processes_killed_at_random_moments_leave_the_run_identical(
+    reference_run: Path, tiny_config: Path, tmp_path: Path, seed: int
+) -> None:
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    run_dir = tmp_path / "hunted"
+    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(tiny_config),
+               "--run", str(run_dir), "--set", "recording.rrd=false"]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+    kills, deadline = 0, time.monotonic() + 180
+    try:
+        while process.poll() is None and time.monotonic() < deadline:
+            time.sleep(float(rng.uniform(0.2, 1.5)))
+            helpers = _descendants(process.pid)
+            if helpers and kills < 4:
+                victim = int(rng.choice(helpers))  # the forkserver or a worker
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(victim, signal.SIGKILL)
+                    kills += 1
+        assert process.poll() is not None, "the run hung after its helpers were killed"
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    assert process.returncode == 0, process.stderr.read() if process.stderr else ""
+    assert kills >= 1
+    assert essence(run_dir) == essence(reference_run)
