@@ -3,12 +3,14 @@
     tol arena [CONFIG] [--run DIR] [--resume] [--seed S] [--set KEY=VALUE ...]
               [--live URL] [--no-rrd] [--json]
 
-Without CONFIG it runs ``experiments/arena_central.toml``'s built-in twin (the defaults of
-:mod:`ecosystem.experiment.arena_config` with central selection). The run directory defaults to
-``runs/<experiment name>-<seed>``. ``--resume`` continues a run that was interrupted (even by
-kill -9) from its last checkpoint, with the config stored in it. ``--live URL`` streams the
-recording to a running Rerun viewer (``rerun`` prints its URL) while it is also written to
-``RUN/arena.rrd``. A progress bar (simulated time, population, births) goes to stderr.
+Without CONFIG it runs the built-in defaults of :mod:`ecosystem.experiment.arena_config`
+(central selection with the paper's 15-s insertion, 4-tournament, 2-m circle and 100 births; 12
+robots at the start, at most 50; ``experiments/arena_central.toml`` caps the arena at 20). The
+run directory defaults to ``runs/<experiment name>-<seed>`` (``runs/arena-1``). ``--resume``
+continues a run that was interrupted (even by kill -9) from its last checkpoint, with the config
+stored in it. ``--live URL`` streams the recording to a running Rerun viewer (``rerun
+--serve-grpc`` prints its URL) while it is also written to ``RUN/arena.rrd``. A progress bar
+(simulated time, population, births) goes to stderr.
 """
 
 from __future__ import annotations

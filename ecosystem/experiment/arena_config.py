@@ -126,7 +126,7 @@ class ArenaRecordingSection:
 class ArenaConfig:
     """A whole arena experiment (see the module doc for the sections)."""
 
-    experiment: ExperimentConfig = field(default_factory=ExperimentConfig)
+    experiment: ExperimentConfig = field(default_factory=lambda: ExperimentConfig(name="arena"))
     arena: ArenaSection = field(default_factory=ArenaSection)
     central: CentralSection = field(default_factory=CentralSection)
     autonomous: AutonomousSection = field(default_factory=AutonomousSection)

@@ -36,6 +36,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from ecosystem.experiment.store import DB_NAME as EVOLUTION_DB_NAME
 from ecosystem.experiment.store import StoreError
 
 SCHEMA_VERSION = 1
@@ -140,6 +141,8 @@ class ArenaStore:
         path = Path(directory)
         if (path / DB_NAME).exists():
             raise StoreError(f"{path}: already holds an arena run (resume it with --resume)")
+        if (path / EVOLUTION_DB_NAME).exists():
+            raise StoreError(f"{path}: holds an evolution run (tol evolve); choose another --run")
         try:
             path.mkdir(parents=True, exist_ok=True)
             _write_new_database(path / DB_NAME, config_toml)

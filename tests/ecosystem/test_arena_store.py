@@ -99,3 +99,11 @@ def test_a_damaged_database_is_a_store_error_naming_it(tmp_path: Path) -> None:
     database.write_bytes(b"this is not a database" * 100)
     with pytest.raises(StoreError, match="damaged database"):
         ArenaStore.open(tmp_path / "run")
+
+
+def test_an_evolution_run_directory_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "run.sqlite").write_bytes(b"")
+    with pytest.raises(StoreError, match="holds an evolution run"):
+        ArenaStore.create(tmp_path / "run", "")
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["run.sqlite"]
