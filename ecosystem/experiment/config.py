@@ -131,10 +131,13 @@ class InfancyConfig:
     """The learner (``learners.make_learner(name, ..., **options)``) and its evaluation budget.
 
     ``evaluations`` is the number of episodes an infancy may use (ignored by darwinian runs, whose
-    individuals are evaluated once, as born).
+    individuals are evaluated once, as born). ``options`` override the learner's tuned options
+    for the brain (``ecosystem.life.learner_setup.TUNED_OPTIONS``); a run stores the merged ones.
+    The default learner is RL PoWER (paper 001), chosen by measuring the default experiment with
+    each learner (README, "Mature life").
     """
 
-    learner: str = "es"
+    learner: str = "power"
     evaluations: int = 12
     options: dict[str, OptionValue] = field(default_factory=dict)
 

@@ -54,7 +54,15 @@ steps amount to random search and small steps climb. Measured on gecko, seed 1, 
 of 10-s episodes (best speed, cm/s): es sigma 0.2 / 0.1 / 0.05: 4.3 / 6.2 / 9.4 (the last still
 improving at evaluation 100); cmaes sigma 0.25 / 0.1: 4.2 / 5.5; power-es sigma 0.2 / 0.1: 4.9 /
 5.5; power sigma 0.2: 5.0 (Revolve's 0.8 is for spline values, and amounts to random search here).
-Sigmas are fractions of each parameter's range (see :mod:`learners.common`)."""
+Sigmas are fractions of each parameter's range (see :mod:`learners.common`).
+
+The default experiment's infancy (RL PoWER, 12 episodes of 4 s) keeps power's sigma 0.2: on its
+newborns (generation 0 of seeds 1-5, 30 random RoboGen bodies and CPG brains; mean best speed
+after infancy, born 0.66 cm/s) power sigma 0.05 / 0.1 / 0.2 / 0.4 reach 1.23 / 1.44 / 1.91 /
+1.63, against es 1.40 (sigma 0.05) and 1.68 (0.1) and SPSA 1.15 at its defaults, 1.59 at c = 0.1,
+a = 0.01, epsilon = 0.1 (``benchmarks/sweep_infancy_options.py``). Those SPSA gains are for this
+short budget, so they are set in ``experiments/spsa.toml``, not here: paper 000's defaults stay
+SPSA's for longer learning."""
 
 
 @dataclass(frozen=True, kw_only=True)
