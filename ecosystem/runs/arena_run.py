@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +32,7 @@ from ecosystem.experiment.arena_store import ArenaEvent, ArenaStore, CensusRow
 from ecosystem.experiment.store import StoreError
 from ecosystem.life.arena.engine import Arena
 from ecosystem.life.arena.resident import Resident
+from ecosystem.life.learner_setup import learner_options
 from ecosystem.runs.arena_recording import ArenaRecording
 
 RRD_NAME = "arena.rrd"
@@ -77,6 +78,7 @@ def run_arena(
     """
     started = time.perf_counter()
     path = Path(run_dir)
+    config = None if config is None else with_arena_learner_options(config)
     if resume:
         store = ArenaStore.open(path, write=True)
         config = _resumed_config(store, config)
@@ -110,7 +112,9 @@ def _resumed_config(store: ArenaStore, given: ArenaConfig | None) -> ArenaConfig
     meta = store.meta()
     if "finished_s" in meta:
         raise StoreError(f"{store.directory}: this arena run has finished")
-    stored = parse_arena_config(meta["config_toml"], source=f"{store.directory} (stored config)")
+    stored = with_arena_learner_options(
+        parse_arena_config(meta["config_toml"], source=f"{store.directory} (stored config)")
+    )
     if given is None:
         return stored
     left, right = arena_identity(stored), arena_identity(given)
@@ -122,6 +126,14 @@ def _resumed_config(store: ArenaStore, given: ArenaConfig | None) -> ArenaConfig
             f"(differs in {', '.join(differences[:5])})"
         )
     return given
+
+
+def with_arena_learner_options(config: ArenaConfig) -> ArenaConfig:
+    """``config`` with ``infancy.options`` replaced by the options its infancies use (the tuned
+    ones of :mod:`ecosystem.life.learner_setup`, overridden by the file's), as stored."""
+    infancy = config.infancy
+    options = learner_options(infancy.learner, config.brain.name, infancy.options)
+    return replace(config, infancy=replace(infancy, options=options))
 
 
 def _open_recording(path: Path, config: ArenaConfig, live_url: str | None,
@@ -165,4 +177,4 @@ class _Observer:
             self.progress(row, self.end_s)
 
 
-__all__ = ["RRD_NAME", "ArenaSummary", "end_time_s", "run_arena"]
+__all__ = ["RRD_NAME", "ArenaSummary", "end_time_s", "run_arena", "with_arena_learner_options"]
