@@ -143,6 +143,11 @@ class ArenaStore:
             raise StoreError(f"{path}: already holds an arena run (resume it with --resume)")
         if (path / EVOLUTION_DB_NAME).exists():
             raise StoreError(f"{path}: holds an evolution run (tol evolve); choose another --run")
+        if path.exists() and not path.is_dir():
+            raise StoreError(f"{path}: exists and is not a directory")
+        if path.is_dir() and any(p.name not in (LOCK_NAME, DB_NAME + ".new")
+                                 for p in path.iterdir()):
+            raise StoreError(f"{path}: not empty and not an arena run; choose another --run")
         try:
             path.mkdir(parents=True, exist_ok=True)
             _write_new_database(path / DB_NAME, config_toml)

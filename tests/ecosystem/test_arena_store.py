@@ -107,3 +107,13 @@ def test_an_evolution_run_directory_is_refused(tmp_path: Path) -> None:
     with pytest.raises(StoreError, match="holds an evolution run"):
         ArenaStore.create(tmp_path / "run", "")
     assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["run.sqlite"]
+
+
+def test_a_new_run_never_mixes_with_other_files(tmp_path: Path) -> None:
+    (tmp_path / "run").mkdir()
+    (tmp_path / "run" / "notes.txt").write_text("mine")
+    with pytest.raises(StoreError, match="not empty and not an arena run"):
+        ArenaStore.create(tmp_path / "run", "")
+    (tmp_path / "file").write_text("")
+    with pytest.raises(StoreError, match="not a directory"):
+        ArenaStore.create(tmp_path / "file", "")
