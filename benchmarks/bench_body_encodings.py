@@ -26,26 +26,10 @@ from typing import Any
 import numpy as np
 
 from bodies.develop import develop
-from bodies.geometry import boxes_overlap
-from bodies.plan import BodyPlan, quat_to_matrix, shape_half_extents
+from bodies.geometry import overlapping_module_pairs
+from bodies.plan import BodyPlan
 from genome.body import BodyLimits
 from genome.body_encoding import ENCODINGS, random_body_genome
-
-
-def interpenetrating_pairs(plan: BodyPlan) -> int:
-    """Pairs of solids of different modules that interpenetrate in the development pose."""
-    shapes = [s for link in plan.links for s in link.shapes]
-    if len(shapes) < 2:
-        return 0
-    centers = np.array([s.position_m for s in shapes])
-    rotations = np.array([quat_to_matrix(s.orientation_xyzw) for s in shapes])
-    halves = np.array([shape_half_extents(s) for s in shapes])
-    modules = np.array([s.module_index for s in shapes])
-    i, j = np.triu_indices(len(shapes), k=1)
-    keep = modules[i] != modules[j]
-    i, j = i[keep], j[keep]
-    hits = boxes_overlap(centers[i], rotations[i], halves[i], centers[j], rotations[j], halves[j])
-    return int(np.sum(hits))
 
 
 def limbs(plan: BodyPlan) -> int:
@@ -84,7 +68,7 @@ def measure(encoding: str, args: argparse.Namespace) -> dict[str, Any]:
         "immobile": immobile,
         "draws_per_mobile_body": round(1.0 / (1.0 - immobile), 2) if immobile < 1 else None,
         "pruned": sum(1 for p in plans if p.pruned_genes) / len(plans),
-        "overlapping": sum(1 for p in plans if interpenetrating_pairs(p)) / len(plans),
+        "overlapping": sum(1 for p in plans if overlapping_module_pairs(p)) / len(plans),
         "develop_ms": [round(statistics.median(times_ms), 2), round(statistics.mean(times_ms), 2)],
     }
 

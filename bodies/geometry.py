@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from bodies.plan import Quat, Vec3
+from bodies.plan import BodyPlan, Quat, Vec3, quat_to_matrix, shape_half_extents
 
 OVERLAP_TOLERANCE_M = 1e-6
 """Boxes count as overlapping only if they interpenetrate deeper than this (touching faces are
@@ -137,12 +137,35 @@ def boxes_overlap(
     return ~np.any(separated, axis=1)
 
 
+
+def overlapping_module_pairs(
+    plan: BodyPlan, tolerance_m: float = OVERLAP_TOLERANCE_M
+) -> list[tuple[int, int]]:
+    """Pairs of distinct modules of ``plan`` whose solids interpenetrate deeper than
+    ``tolerance_m`` at the development pose (touching faces allowed), sorted."""
+    shapes = plan.shapes()
+    if len(shapes) < 2:
+        return []
+    centers = np.array([s.position_m for s in shapes])
+    rotations = np.array([quat_to_matrix(s.orientation_xyzw) for s in shapes])
+    halves = np.array([shape_half_extents(s) for s in shapes])
+    owners = np.array([s.module_index for s in shapes])
+    i, j = np.triu_indices(len(owners), k=1)
+    aabb = np.einsum("kij,kj->ki", np.abs(rotations), halves)
+    near = np.all(np.abs(centers[i] - centers[j]) < aabb[i] + aabb[j], axis=1)
+    keep = (owners[i] != owners[j]) & near
+    i, j = i[keep], j[keep]
+    hit = boxes_overlap(centers[i], rotations[i], halves[i], centers[j], rotations[j], halves[j],
+                        tolerance_m=tolerance_m)
+    return sorted({(int(owners[a]), int(owners[b])) for a, b in zip(i[hit], j[hit], strict=True)})
+
 __all__ = [
     "OVERLAP_TOLERANCE_M",
     "boxes_overlap",
     "frame_from_normal_tangent",
     "matrices_to_quats",
     "matrix_to_quat",
+    "overlapping_module_pairs",
     "rotation_about_x",
     "vec3",
 ]

@@ -7,27 +7,11 @@ import pytest
 
 from bodies.cppn_growth import grow_tree, random_mobile_cppn_body
 from bodies.develop import develop
-from bodies.geometry import boxes_overlap
-from bodies.plan import BodyPlan, quat_to_matrix, shape_half_extents
+from bodies.geometry import overlapping_module_pairs
 from genome.body import BodyLimits, count_modules, subtree_depth
 from genome.cppn_body import random_cppn_body
 
 LIMITS = BodyLimits(max_modules=20, max_depth=10)
-
-
-def _overlapping_pairs(plan: BodyPlan) -> int:
-    """Pairs of solids of different modules that interpenetrate (separating-axis test, touching
-    faces allowed), over all pairs of the developed plan."""
-    shapes = [s for link in plan.links for s in link.shapes]
-    centers = np.array([s.position_m for s in shapes])
-    rotations = np.array([quat_to_matrix(s.orientation_xyzw) for s in shapes])
-    halves = np.array([shape_half_extents(s) for s in shapes])
-    modules = np.array([s.module_index for s in shapes])
-    i, j = np.triu_indices(len(shapes), k=1)
-    keep = modules[i] != modules[j]
-    i, j = i[keep], j[keep]
-    hit = boxes_overlap(centers[i], rotations[i], halves[i], centers[j], rotations[j], halves[j])
-    return int(np.sum(hit))
 
 
 def test_one_thousand_random_genomes_develop_within_limits_and_without_overlap() -> None:
@@ -50,7 +34,7 @@ def test_grown_modules_never_interpenetrate(family: str) -> None:
     rng = np.random.default_rng(11)
     for _ in range(40):
         plan = develop(random_cppn_body(family, rng, LIMITS))
-        assert _overlapping_pairs(plan) == 0
+        assert overlapping_module_pairs(plan) == []
 
 
 def test_development_is_deterministic() -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from bodies.develop import DevelopLimits, develop
-from bodies.geometry import boxes_overlap
+from bodies.geometry import overlapping_module_pairs
 from bodies.plan import BodyPlan, quat_to_matrix, shape_corners, shape_half_extents
 from genome.body import BodyGenome, BodyLimits, ModuleGene, count_modules, random_body
 from genome.errors import GenomeError
@@ -62,19 +62,6 @@ def _module_boxes(plan: BodyPlan) -> tuple[np.ndarray, ...]:
     return centers, rotations, halves, owners
 
 
-def _overlapping_modules(plan: BodyPlan, tolerance_m: float) -> list[tuple[int, int]]:
-    """Pairs of distinct modules whose solids interpenetrate deeper than ``tolerance_m``."""
-    centers, rotations, halves, owners = _module_boxes(plan)
-    i, j = np.triu_indices(len(owners), k=1)
-    aabb = np.einsum("kij,kj->ki", np.abs(rotations), halves)
-    near = np.all(np.abs(centers[i] - centers[j]) < aabb[i] + aabb[j], axis=1)
-    keep = (owners[i] != owners[j]) & near
-    i, j = i[keep], j[keep]
-    hit = boxes_overlap(centers[i], rotations[i], halves[i], centers[j], rotations[j], halves[j],
-                        tolerance_m=tolerance_m)
-    return sorted({(int(owners[a]), int(owners[b])) for a, b in zip(i[hit], j[hit], strict=True)})
-
-
 _GRID = np.array(np.meshgrid(*[np.linspace(-1, 1, 3)] * 3)).reshape(3, -1).T
 
 
@@ -93,7 +80,7 @@ def _points_inside_other_modules(plan: BodyPlan, margin_m: float = 2e-4) -> int:
 
 def test_no_two_modules_overlap(random_plans: list[tuple[BodyGenome, BodyPlan]]) -> None:
     for _, plan in random_plans:
-        assert _overlapping_modules(plan, tolerance_m=1e-6) == []
+        assert overlapping_module_pairs(plan, tolerance_m=1e-6) == []
 
 
 def test_no_two_modules_overlap_by_point_sampling(
@@ -211,12 +198,12 @@ def test_the_geometric_checks_catch_an_overlap() -> None:
 
     genome = BodyGenome(family="robogen", root=_gene("core", 0, 0, _gene("brick", 0, 0)))
     plan = develop(genome)
-    assert _overlapping_modules(plan, 1e-6) == [] and _points_inside_other_modules(plan) == 0
+    assert overlapping_module_pairs(plan, 1e-6) == [] and _points_inside_other_modules(plan) == 0
     brick = plan.links[0].shapes[1]
     pushed = replace(brick, position_m=(brick.position_m[0] - 0.005, 0.0, 0.0))
     link = replace(plan.links[0], shapes=(plan.links[0].shapes[0], pushed))
     bad = replace(plan, links=(link,))
-    assert _overlapping_modules(bad, 1e-6) == [(0, 1)]
+    assert overlapping_module_pairs(bad, 1e-6) == [(0, 1)]
     assert _points_inside_other_modules(bad) > 0
 
 
