@@ -43,11 +43,25 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
 
 
 def requested_config(args: argparse.Namespace) -> ArenaConfig:
-    """The config file (or the built-in default) with the command line's overrides."""
-    from ecosystem.experiment.arena_config import load_arena_config, with_arena_overrides
+    """The config file, the run's stored config (``--resume``) or the built-in default, with the
+    command line's overrides."""
+    from ecosystem.experiment.arena_config import (
+        load_arena_config,
+        parse_arena_config,
+        with_arena_overrides,
+    )
+    from ecosystem.experiment.arena_store import ArenaStore
     from ecosystem.experiment.config import parse_assignment
 
-    config = load_arena_config(args.config) if args.config is not None else ArenaConfig()
+    if args.resume:
+        if args.run is None:
+            raise UserError("--resume needs --run DIR")
+        if args.config is not None or args.seed is not None:
+            raise UserError("--resume takes the config stored in the run; give no CONFIG or --seed")
+        with ArenaStore.open(args.run) as store:
+            config = parse_arena_config(store.meta()["config_toml"], source=str(args.run))
+    else:
+        config = load_arena_config(args.config) if args.config is not None else ArenaConfig()
     overrides: dict[str, Any] = dict(parse_assignment(text) for text in args.set)
     if args.seed is not None:
         overrides["experiment.seed"] = args.seed
@@ -57,15 +71,9 @@ def requested_config(args: argparse.Namespace) -> ArenaConfig:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ecosystem.experiment.arena_store import ArenaStore
     from ecosystem.runs.arena_run import run_arena
 
-    if args.resume:
-        if args.run is None:
-            raise UserError("--resume needs --run DIR")
-        config = _resume_config(args, ArenaStore)
-    else:
-        config = requested_config(args)
+    config = requested_config(args)
     run_dir = args.run or Path("runs") / f"{config.experiment.name}-{config.experiment.seed}"
     with _ArenaProgress() as progress:
         summary = run_arena(config, run_dir, resume=args.resume, live_url=args.live,
@@ -78,21 +86,6 @@ def run(args: argparse.Namespace) -> int:
               f"{summary.births} births, {summary.deaths} deaths, {summary.population} alive, "
               f"{summary.events} events stored ({summary.wall_s:.0f} s)")
     return 0
-
-
-def _resume_config(args: argparse.Namespace, store_type: Any) -> ArenaConfig:
-    """The stored config with the command line's runtime keys (recording) changed."""
-    if args.config is not None or args.seed is not None:
-        raise UserError("--resume takes the config stored in the run; give no CONFIG or --seed")
-    from ecosystem.experiment.arena_config import parse_arena_config, with_arena_overrides
-
-    with store_type.open(args.run) as store:
-        stored = parse_arena_config(store.meta()["config_toml"], source=f"{args.run}")
-    overrides: dict[str, Any] = {"recording.rrd": False} if args.no_rrd else {}
-    from ecosystem.experiment.config import parse_assignment
-
-    overrides.update(dict(parse_assignment(text) for text in args.set))
-    return with_arena_overrides(stored, overrides)
 
 
 class _ArenaProgress:

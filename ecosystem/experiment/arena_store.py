@@ -31,7 +31,6 @@ import json
 import os
 import sqlite3
 import time
-from collections.abc import Iterator, Mapping
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -343,12 +342,6 @@ def _write_atomically(path: Path, text: str) -> None:
     os.replace(temporary, path)
 
 
-def event_dicts(events: list[ArenaEvent]) -> Iterator[Mapping[str, Any]]:
-    """Events as plain dicts (JSON-able)."""
-    for event in events:
-        yield asdict(event)
-
-
 __all__ = [
     "CONFIG_NAME",
     "DB_NAME",
@@ -357,6 +350,5 @@ __all__ = [
     "ArenaIndividual",
     "ArenaStore",
     "CensusRow",
-    "event_dicts",
     "is_arena_run",
 ]

@@ -102,7 +102,8 @@ class RobotRecord:
     clock_s: float
     settle_left_s: float
     upside_down_s: float
-    last_check_position_m: tuple[float, float, float]
+    position_m: tuple[float, float, float]
+    """Base position at the last check tick (the next check measures its travel from it)."""
 
 
 @dataclass(kw_only=True)
@@ -155,7 +156,6 @@ class ArenaRobot:
     upside_down_s: float = 0.0
     position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """Base (centre of mass) position at the last check tick (m)."""
-    last_check_position_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     up_local: np.ndarray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
     """World z axis of the development pose in the base's inertial frame."""
 
@@ -193,7 +193,7 @@ class ArenaWorld:
         robot = ArenaRobot(key=key, plan=plan, body=body, drive=self._drive(body))
         robot.settle_left_s = self.settings.episode.settle_s
         robot.up_local = _up_in_inertial_frame(body)
-        robot.position_m = robot.last_check_position_m = self._base_position(robot)
+        robot.position_m = self._base_position(robot)
         self.robots[key] = robot
         return robot
 
@@ -292,16 +292,14 @@ class ArenaWorld:
         episode, settings = self.settings.episode, self.settings
         per_check = episode.controls_per_check
         period_s = self.control_period_s * per_check
+        get_base, client = self.world.pybullet.getBasePositionAndOrientation, self.world.client
         failed = []
         for key, robot in self.robots.items():
-            position, orientation = self.world.call(
-                "getBasePositionAndOrientation", robot.body.body_id
-            )
-            robot.position_m = tuple(float(v) for v in position)  # type: ignore[assignment]
+            position, orientation = get_base(robot.drive.body_id, physicsClientId=client)
+            travel = math.dist(position, robot.position_m)
+            robot.position_m = (float(position[0]), float(position[1]), float(position[2]))
             if key in already_failed:
                 continue
-            travel = math.dist(robot.position_m, robot.last_check_position_m)
-            robot.last_check_position_m = robot.position_m
             reason = invalid_reason(
                 base_step_m=travel, base_height_m=robot.position_m[2], max_joint_speed_rad_s=0.0,
                 period_s=period_s, flung_speed_m_s=episode.flung_speed_m_s,
@@ -371,8 +369,7 @@ class ArenaWorld:
                 key=record.key, plan=record.plan, body=body, drive=self._drive(body),
                 controller=record.controller,
                 clock_s=record.clock_s, settle_left_s=record.settle_left_s,
-                upside_down_s=record.upside_down_s, position_m=record.state.base_position_m,
-                last_check_position_m=record.last_check_position_m,
+                upside_down_s=record.upside_down_s, position_m=record.position_m,
                 up_local=_up_in_inertial_frame(body),
             )
             self.robots[record.key] = robot
@@ -382,7 +379,7 @@ class ArenaWorld:
             key=robot.key, plan=robot.plan, state=_get_state(self.world, robot.body),
             controller=robot.controller, clock_s=robot.clock_s,
             settle_left_s=robot.settle_left_s, upside_down_s=robot.upside_down_s,
-            last_check_position_m=robot.last_check_position_m,
+            position_m=robot.position_m,
         )
 
     # ------------------------------------------------------------------ set-up

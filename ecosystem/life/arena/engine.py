@@ -96,7 +96,6 @@ class ArenaState:
     next_seq: int = 0
     births: int = 0
     deaths: int = 0
-    tick: int = 0
     next_census_s: float = 0.0
     next_checkpoint_s: float = 0.0
     world: ArenaSnapshot | None = None
@@ -109,7 +108,6 @@ class Arena:
     def __init__(self, state: ArenaState, world: ArenaWorld, store: ArenaStore | None,
                  observer: ArenaObserver | None):
         self.state = state
-        self.config = state.config
         self.world = world
         self.store = store
         self.observer = observer
@@ -170,6 +168,10 @@ class Arena:
     # ------------------------------------------------------------------ running
 
     @property
+    def config(self) -> ArenaConfig:
+        return self.state.config
+
+    @property
     def time_s(self) -> float:
         return self.world.time_s
 
@@ -196,16 +198,14 @@ class Arena:
         per_check = self.world.settings.episode.controls_per_check
         while not self.finished and (until_s is None or self.time_s < until_s - 1e-9):
             for key, reason in self.world.step():
-                if key in self.residents:
-                    self.kill(key, reason)
+                self.kill(key, reason)
             if self.world.step_index % per_check == 0:
                 self._tick()
         if self.finished:
             self._finish()
 
     def _tick(self) -> None:
-        self.state.tick += 1
-        for resident in list(self.residents.values()):
+        for resident in self.residents.values():
             self._advance_windows(resident)
         scheme = self.state.scheme
         assert scheme is not None
@@ -213,8 +213,9 @@ class Arena:
         if self.time_s >= self.state.next_census_s - 1e-9:
             self._census()
         observer = self.observer
+        tick = self.world.step_index // self.world.settings.episode.controls_per_check
         if observer is not None and observer.pose_interval_ticks and (
-            self.state.tick % observer.pose_interval_ticks == 0
+            tick % observer.pose_interval_ticks == 0
         ):
             observer.poses(self.time_s, {k: self.world.link_poses(k) for k in self.residents},
                            self.residents)
@@ -261,7 +262,6 @@ class Arena:
         learning = resident.learning
         assert learning is not None
         resident.phase = ADULT
-        resident.matured_s = self.time_s
         resident.infancy_fitness = float(learning.best_fitness)
         resident.learned_json = brain_genome_to_json(resident.brain.learned_genome(learning.best))
         self.world.set_controller(resident.id, self._adult_controller(resident))
@@ -368,22 +368,24 @@ class Arena:
         resident = self.residents.pop(resident_id)
         self.world.remove(resident_id)
         self.state.deaths += 1
-        self.emit("death", resident_id, (), cause=cause, age_s=resident.age_s(self.time_s),
-                  fitness=resident.fitness, died=resident.record(died_s=self.time_s, cause=cause))
+        detail = {"cause": cause, "age_s": resident.age_s(self.time_s), "fitness": resident.fitness}
+        self._log("death", resident_id, (), detail,
+                  (resident.record(died_s=self.time_s, cause=cause),))
 
     # ------------------------------------------------------------------ events and storage
 
     def emit(self, kind: str, subject: int | None, others: tuple[int, ...] = (),
              **detail: Any) -> None:
-        died = detail.pop("died", None)
+        """Log an event with the row of its living subject (if any)."""
+        living = self.residents.get(subject) if subject is not None else None
+        self._log(kind, subject, others, detail, (living.record(),) if living else ())
+
+    def _log(self, kind: str, subject: int | None, others: tuple[int, ...],
+             detail: dict[str, Any], rows: tuple[ArenaIndividual, ...]) -> None:
+        """Number the event, store it with ``rows`` and hand it to the observer."""
         event = ArenaEvent(seq=self.state.next_seq, time_s=self.time_s, kind=kind,
                            subject=subject, others=tuple(others), detail=_plain(detail))
         self.state.next_seq += 1
-        rows: tuple[ArenaIndividual, ...] = ()
-        if died is not None:
-            rows = (died,)
-        elif subject is not None and subject in self.residents:
-            rows = (self.residents[subject].record(),)
         if self.store is not None:
             self.store.record(event, rows)
         if self.observer is not None:
@@ -410,9 +412,7 @@ class Arena:
         blob = pickle.dumps(self.state, protocol=pickle.HIGHEST_PROTOCOL)
         if self.store is not None:
             self.store.save_checkpoint(self.time_s, self.state.next_seq, blob)
-        config = self.state.config
         self.state = pickle.loads(blob)
-        self.state.config = config
         assert self.state.world is not None
         self.world.restore(self.state.world)
         self.state.world = None

@@ -19,7 +19,8 @@ from ecosystem.life.individual import Conception
 class ArenaOps(Protocol):
     """The arena as a population scheme sees it."""
 
-    config: ArenaConfig
+    @property
+    def config(self) -> ArenaConfig: ...
 
     @property
     def time_s(self) -> float: ...

@@ -55,7 +55,6 @@ class Resident:
     infancy_fitness: float = 0.0
     adult_windows: list[float] = field(default_factory=list)
     last_mating_s: float = -math.inf
-    matured_s: float = math.nan
 
     @property
     def in_window(self) -> bool:
