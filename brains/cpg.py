@@ -166,8 +166,20 @@ class CpgSpec(DirectBrain):
         )
 
 
+CHUNK_STEPS = 64
+"""How many control steps :class:`CpgController` computes ahead at a time (see its doc)."""
+
+
 class CpgController:
-    """Per-episode state of a differential-oscillator CPG; exact linear steps (see module doc)."""
+    """Per-episode state of a differential-oscillator CPG; exact linear steps (see module doc).
+
+    The CPG ignores its sensors, so its future is known: the controller computes
+    :data:`CHUNK_STEPS` steps ahead in one tight loop (the same operations, in the same order, as
+    one step at a time: results are bit for bit the same) and maps all their outputs to joint
+    targets at once; :meth:`control` then returns one precomputed row. Inside a physics loop
+    this costs a fraction of a numpy call per step instead of a dozen. A change of ``dt_s``
+    discards the steps computed ahead and goes on from the current state.
+    """
 
     def __init__(
         self,
@@ -187,7 +199,7 @@ class CpgController:
         self._augmented[:-1, -1] = offset
         self._n = w_xo.size
         self.state = np.array(initial_state, dtype=float)
-        """Neuron activations ``[x_0..x_{J-1}, y_0..y_{J-1}]``."""
+        """Neuron activations ``[x_0..x_{J-1}, y_0..y_{J-1}]`` after the last control step."""
         self._out_weight = gain * w_xo  # u = gain * w_xo * x - gain * bias_out
         self._out_shift = gain * bias_out
         self._targets = JointRangeMap(below=below, above=above)
@@ -195,6 +207,9 @@ class CpgController:
         self._dt = math.nan
         self._step = np.eye(matrix.shape[0])
         self._shift = np.zeros(matrix.shape[0])
+        self._ahead_states = np.empty((0, matrix.shape[0]))
+        self._ahead_targets = np.empty((0, self._n))
+        self._next = 0
 
     def _prepare(self, dt_s: float) -> None:
         if not (dt_s >= 0.0 and math.isfinite(dt_s)):
@@ -203,6 +218,7 @@ class CpgController:
         self._step = np.ascontiguousarray(flow[:-1, :-1])
         self._shift = np.ascontiguousarray(flow[:-1, -1])
         self._dt = dt_s
+        self._next = len(self._ahead_states)  # steps computed with the old dt_s are dropped
 
     def outputs(self) -> np.ndarray:
         """Output-neuron values ``gain * (w_xo * x - bias_out)`` of the current state (unclipped).
@@ -211,16 +227,30 @@ class CpgController:
         """
         return self._out_weight * self.state[: self._n] - self._out_shift
 
+    def _compute_ahead(self) -> None:
+        """The next :data:`CHUNK_STEPS` states from :attr:`state`, and their joint targets."""
+        states = np.empty((CHUNK_STEPS, self.state.size))
+        state, step, shift, limit = self.state, self._step, self._shift, self._limit
+        for row in states:
+            state = step.dot(state)
+            state += shift
+            np.maximum(state, -limit, out=state)  # two ufuncs: cheaper than np.clip
+            np.minimum(state, limit, out=state)
+            row[:] = state
+        outputs = self._out_weight * states[:, : self._n] - self._out_shift
+        self._ahead_states, self._ahead_targets = states, self._targets(outputs)
+        self._next = 0
+
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
         """Advance ``dt_s`` seconds exactly and return the joint targets (radians)."""
         if dt_s != self._dt:
             self._prepare(dt_s)
-        state = self._step.dot(self.state)
-        state += self._shift
-        np.maximum(state, -self._limit, out=state)  # two ufuncs: cheaper than np.clip
-        np.minimum(state, self._limit, out=state)
-        self.state = state
-        return self._targets(self.outputs())
+        if self._next == len(self._ahead_states):
+            self._compute_ahead()
+        index = self._next
+        self._next = index + 1
+        self.state = self._ahead_states[index]
+        return self._ahead_targets[index]
 
 
-__all__ = ["JOINT_PARAMETERS", "CpgController", "CpgSpec"]
+__all__ = ["CHUNK_STEPS", "JOINT_PARAMETERS", "CpgController", "CpgSpec"]

@@ -35,7 +35,9 @@ class ExecutorBatchEvaluator:
     """Evaluates a batch of candidates as episodes, in parallel through an executor.
 
     Results come back in the candidates' order whatever the order in which workers finish.
-    With ``executor=None`` the episodes run one after the other in this process. ``progress``
+    With ``executor=None`` the episodes run one after the other in this process, and so does a
+    batch of one candidate (a (1+1)-ES asks one at a time): shipping it to a worker would only
+    add the round trip, and the pool's processes never start for a learner that cannot use them. ``progress``
     is called after every finished episode. The outcome of the best episode so far (first wins
     ties, like :func:`run_learning`) is kept in :attr:`best_outcome`.
     """
@@ -66,7 +68,7 @@ class ExecutorBatchEvaluator:
             EvaluationTask(plan=self.plan, brain=self.brain, parameters=c, episode=self.episode)
             for c in candidates
         ]
-        if self.executor is None:
+        if self.executor is None or len(tasks) == 1:
             outcomes: list[Outcome] = []
             for task in tasks:
                 outcomes.append(evaluate(task))

@@ -11,6 +11,9 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   to ``retries`` times per task. The death of the forkserver itself is the same: the pool breaks,
   the next pool starts a new forkserver; a pool that cannot start its processes is rebuilt a few
   times and then fails the task with :class:`ExecutorError`, so no helper's death hangs a run.
+  The processes start together at the first submit (never for an executor that gets no work)
+  and live as long as the pool; how they start (one BLAS thread, imports done once, the user's
+  script not re-run) is :mod:`ecosystem.runs.worker_start`.
 * ``kind="dask"``: a :class:`DaskExecutor` around ``distributed.Client(scheduler)``, or around a
   ``LocalCluster`` of ``workers`` single-threaded worker processes when no scheduler address is
   given. Tasks are submitted with ``pure=False`` (every evaluation runs, none is deduplicated) and
@@ -39,13 +42,19 @@ import queue
 import re
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import AbstractContextManager, nullcontext
+from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from ecosystem.runs.worker_start import (
+    initialize_worker,
+    main_script_hidden,
+    single_blas_thread,
+    worker_ready,
+)
 from genome.errors import TolError
 
 ExecutorKind = Literal["local", "dask"]
@@ -121,11 +130,21 @@ def open_executor(
     """The executor of a command's settings, as a context manager giving an Executor or None.
 
     One local worker without a scheduler runs in this process (None); otherwise
-    :func:`make_executor`. ExecutorError for a bad request or an unreachable Dask scheduler.
+    :func:`make_executor`. Inside the block this process's BLAS uses one thread (it runs the
+    episodes itself, or the learners beside the workers; see :mod:`ecosystem.runs.worker_start`).
+    ExecutorError for a bad request or an unreachable Dask scheduler.
     """
     if kind == "local" and workers == 1 and scheduler is None:
-        return nullcontext(None)
-    return make_executor(kind, workers=workers, scheduler=scheduler)
+        return _with_single_blas_thread(nullcontext(None))
+    return _with_single_blas_thread(make_executor(kind, workers=workers, scheduler=scheduler))
+
+
+@contextmanager
+def _with_single_blas_thread(
+    executor: AbstractContextManager[Executor | None],
+) -> Iterator[Executor | None]:
+    with single_blas_thread(), executor as opened:
+        yield opened
 
 
 @dataclass(kw_only=True)
@@ -159,6 +178,8 @@ class RetryingProcessPool(Executor):
         self._context = multiprocessing.get_context(safe_start_method())
         self._lock = threading.RLock()
         self._pool = self._new_pool()
+        self._started = False
+        """Whether the current pool's processes are up (they start at the first submit)."""
         self._broken: queue.SimpleQueue[tuple[_Task, int] | None] = queue.SimpleQueue()
         self._shutdown = False
         self._supervisor = threading.Thread(
@@ -167,7 +188,23 @@ class RetryingProcessPool(Executor):
         self._supervisor.start()
 
     def _new_pool(self) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context)
+        self._started = False
+        return ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=self._context, initializer=initialize_worker
+        )
+
+    def _start_processes(self) -> None:
+        """Start all processes of the current pool at once and wait until each has imported
+        what episodes need (:mod:`ecosystem.runs.worker_start`); BrokenProcessPool if one dies.
+
+        One no-op task per worker: each submit finds no idle process and starts one, with the
+        main script hidden, so the processes are all there before the first real task.
+        """
+        with main_script_hidden():
+            ready = [self._pool.submit(worker_ready) for _ in range(self.workers)]
+        for future in ready:
+            future.result()
+        self._started = True
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         with self._lock:
@@ -186,6 +223,8 @@ class RetryingProcessPool(Executor):
         for attempt in range(self.retries + 1):
             with self._lock:
                 try:
+                    if not self._started:
+                        self._start_processes()
                     inner = self._pool.submit(task.fn, *task.args, **task.kwargs)
                 except (BrokenProcessPool, OSError, EOFError) as failure:
                     error = failure
@@ -303,18 +342,23 @@ class DaskExecutor(Executor):
 
         self.cluster: Any = None
         if scheduler is None:
-            self.cluster = distributed.LocalCluster(
+            with main_script_hidden():  # the worker processes start here
+                self.cluster = self._local_cluster(distributed, workers, processes)
+            self.client: Any = distributed.Client(self.cluster)
+        else:
+            self.client = _connect_client(distributed, scheduler)
+        self._executor: Executor = self.client.get_executor(pure=False, retries=retries)
+        self._closed = False
+
+    @staticmethod
+    def _local_cluster(distributed: Any, workers: int | None, processes: bool) -> Any:
+        return distributed.LocalCluster(
                 n_workers=workers or default_workers(),
                 threads_per_worker=1,
                 processes=processes,
                 dashboard_address=None,
                 silence_logs=logging.ERROR,  # no shutdown chatter on the user's stderr
             )
-            self.client: Any = distributed.Client(self.cluster)
-        else:
-            self.client = _connect_client(distributed, scheduler)
-        self._executor: Executor = self.client.get_executor(pure=False, retries=retries)
-        self._closed = False
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         return self._executor.submit(fn, *args, **kwargs)
