@@ -171,11 +171,15 @@ class ExecutionConfig:
     (``scheduler`` address ``tcp://HOST:PORT``; empty means a LocalCluster of ``workers``).
 
     The executor kinds are :data:`ecosystem.runs.executors.EXECUTOR_KINDS`, checked when the
-    executor is made (before a run starts)."""
+    executor is made (before a run starts). ``infancy_checkpoint_every``: an infancy stores its
+    checkpoint in the run store every that many evaluations (at the end of the learner's batch
+    that reaches them), so a killed run resumes in the middle of an infancy; 0 = never (a killed
+    run then redoes the unfinished infancies from their start). Results never depend on it."""
 
     executor: str = "local"
     workers: int = 2
     scheduler: str = ""
+    infancy_checkpoint_every: int = 25
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -363,6 +367,8 @@ def validate(config: EvolveConfig, source: str = "<config>") -> None:
     _validate_episode(config.episode, source)
     x = config.execution
     _require_between(x.workers, 1, MAX_WORKERS, source, "execution.workers")
+    _require_between(x.infancy_checkpoint_every, 0, MAX_EVALUATIONS, source,
+                     "execution.infancy_checkpoint_every")
     _require(bool(config.experiment.name.strip()), source, "experiment.name",
              "must not be empty", config.experiment.name)
     _require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",

@@ -13,7 +13,12 @@ Tables:
 * ``individuals``: one row per individual, inserted and committed in one transaction when the
   individual is done (developed, learned, evaluated). ``(generation, slot)`` is unique and so is
   ``id``: a second insert of the same individual is a :class:`StoreError`, never a duplicate;
-* ``generations``: population statistics, one row per finished generation.
+* ``generations``: population statistics, one row per finished generation;
+* ``infancy_checkpoints``: at most one row per individual still in its infancy, the latest
+  checkpoint of its learning (``state``: bytes the life layer writes and reads, a pickle, so
+  resume only runs you trust, as with any pickle). It is replaced as the infancy goes on and
+  deleted in the transaction that inserts the individual's row. Runs made before the table
+  existed get it when opened for writing.
 
 Only the run's main process writes; workers return results to it. One process at a time may
 write a run: :meth:`RunStore.create` and ``RunStore.open(..., writer=True)`` take an exclusive
@@ -109,7 +114,19 @@ class GenerationRow:
     finished_at: float
 
 
-_SQL_TYPES: dict[type, str] = {int: "INTEGER", float: "REAL", str: "TEXT"}
+@dataclass(frozen=True, kw_only=True)
+class CheckpointRow:
+    """The latest infancy checkpoint of individual ``individual_id``: ``evaluations`` done so
+    far, ``saved_at`` Unix time, ``state`` the checkpoint as bytes
+    (:mod:`ecosystem.life.life_checkpoint`)."""
+
+    individual_id: int
+    evaluations: int
+    saved_at: float
+    state: bytes
+
+
+_SQL_TYPES: dict[type, str] = {int: "INTEGER", float: "REAL", str: "TEXT", bytes: "BLOB"}
 """Column type of a scalar field; tuples and dicts are stored as JSON text."""
 
 
@@ -175,10 +192,12 @@ def _decode(kind: Any, value: Any) -> Any:
 
 _INDIVIDUALS = _Table("individuals", IndividualRow, ("UNIQUE (generation, slot)",))
 _GENERATIONS = _Table("generations", GenerationRow)
+_CHECKPOINTS = _Table("infancy_checkpoints", CheckpointRow)
 _SCHEMA = "\n".join([
     "CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);",
     _INDIVIDUALS.schema(),
     _GENERATIONS.schema(),
+    _CHECKPOINTS.schema(),
 ])
 
 
@@ -255,6 +274,7 @@ class RunStore:
             try:
                 check_whole_run(directory)
                 store = cls(directory, _connect(path, create=False), lock)
+                store._db.executescript(_CHECKPOINTS.schema())  # a run older than the table
             except BaseException:
                 lock.release()
                 raise
@@ -312,22 +332,35 @@ class RunStore:
     # ------------------------------------------------------------------ individuals
 
     def add_individual(self, row: IndividualRow) -> None:
-        """Insert and commit one finished individual; StoreError if its id or slot exists."""
+        """Insert and commit one finished individual (and drop its infancy checkpoint, in the
+        same transaction); StoreError if its id or slot exists."""
         self._insert(
             _INDIVIDUALS, row,
             f"individual {row.id} (generation {row.generation}, slot {row.slot})",
+            also=(f"DELETE FROM {_CHECKPOINTS.name} WHERE individual_id = ?", (row.id,)),
         )
 
-    def _insert(self, table: _Table[Row], row: Row, what: str) -> None:
-        """One row in its own committed transaction; StoreError naming ``what`` if it exists."""
+    def _insert(
+        self,
+        table: _Table[Row],
+        row: Row,
+        what: str,
+        *,
+        verb: str = "INSERT",
+        also: tuple[str, tuple[Any, ...]] | None = None,
+    ) -> None:
+        """One row (and the ``also`` statement) in one committed transaction; StoreError naming
+        ``what`` if it exists."""
         placeholders = ", ".join("?" for _ in table.columns)
         try:
             with self._db:
                 self._db.execute(
-                    f"INSERT INTO {table.name} ({', '.join(table.columns)}) "
+                    f"{verb} INTO {table.name} ({', '.join(table.columns)}) "
                     f"VALUES ({placeholders})",
                     table.values(row),
                 )
+                if also is not None:
+                    self._db.execute(*also)
         except sqlite3.IntegrityError as error:
             raise StoreError(
                 f"{self.directory}: {what} is already stored ({error})"
@@ -399,6 +432,28 @@ class RunStore:
     def readable_generations(self) -> tuple[list[GenerationRow], list[str]]:
         """The generations that can be read, in order, and what cannot."""
         return self._readable(_GENERATIONS)
+
+    # ------------------------------------------------------------------ infancy checkpoints
+
+    def save_checkpoint(self, row: CheckpointRow) -> None:
+        """Store (replace) the infancy checkpoint of ``row.individual_id``, committed."""
+        self._insert(_CHECKPOINTS, row, f"checkpoint of individual {row.individual_id}",
+                     verb="INSERT OR REPLACE")
+
+    def checkpoints(self) -> dict[int, CheckpointRow]:
+        """The stored infancy checkpoints by individual id (none in a run older than the table);
+        StoreError naming the first damaged one."""
+        with self._reading("infancy checkpoints"):
+            exists = self._db.execute(
+                "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?",
+                (_CHECKPOINTS.name,),
+            ).fetchone()
+        if exists is None:
+            return {}
+        rows, problems = self._readable(_CHECKPOINTS)
+        if problems:
+            raise StoreError(f"{self.directory}: {problems[0]}")
+        return {row.individual_id: row for row in rows}
 
 
 class RunLock:
@@ -585,6 +640,7 @@ __all__ = [
     "LOCK_NAME",
     "RRD_NAME",
     "SCHEMA_VERSION",
+    "CheckpointRow",
     "GenerationRow",
     "IndividualRow",
     "RunLock",

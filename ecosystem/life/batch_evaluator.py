@@ -37,9 +37,10 @@ class ExecutorBatchEvaluator:
     Results come back in the candidates' order whatever the order in which workers finish.
     With ``executor=None`` the episodes run one after the other in this process, and so does a
     batch of one candidate (a (1+1)-ES asks one at a time): shipping it to a worker would only
-    add the round trip, and the pool's processes never start for a learner that cannot use them. ``progress``
-    is called after every finished episode. The outcome of the best episode so far (first wins
-    ties, like :func:`run_learning`) is kept in :attr:`best_outcome`.
+    add the round trip, and the pool's processes never start for a learner that cannot use
+    them. ``progress`` is called after every finished episode. The outcome of the best episode so far (first wins
+    ties, like :func:`run_learning`) is kept in :attr:`best_outcome`; a resumed infancy passes
+    the best so far as ``best_fitness`` and ``best_outcome``.
     """
 
     def __init__(
@@ -53,6 +54,7 @@ class ExecutorBatchEvaluator:
         total: int,
         done: int = 0,
         best_fitness: float = float("-inf"),
+        best_outcome: Outcome | None = None,
     ) -> None:
         self.plan, self.brain, self.episode = plan, brain, episode
         self.executor = executor
@@ -60,7 +62,7 @@ class ExecutorBatchEvaluator:
         self.total = total
         self.done = done
         self.best_fitness_seen = best_fitness
-        self.best_outcome: Outcome | None = None
+        self.best_outcome: Outcome | None = best_outcome
         self._best_outcome_fitness = best_fitness
 
     def __call__(self, candidates: Sequence[Candidate]) -> list[float]:

@@ -33,6 +33,7 @@ from bodies.plan import BodyPlan
 from brains.base import Brain, Candidate
 from ecosystem.experiment.config import BrainConfig, InfancyConfig, Inheritance
 from ecosystem.experiment.store import IndividualRow
+from ecosystem.life.life_checkpoint import LifeCheckpoint
 from ecosystem.sim.episode import EpisodeSettings
 from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
 from genome.errors import TolError
@@ -123,13 +124,22 @@ def embody(body_json: str, brain_json: str, brain: BrainConfig) -> Embodiment:
 
 
 def live(
-    conception: Conception, settings: LifeSettings, executor: Executor | None = None
-) -> IndividualRow:
+    conception: Conception,
+    settings: LifeSettings,
+    executor: Executor | None = None,
+    *,
+    resume: LifeCheckpoint | None = None,
+    pause_at: int | None = None,
+) -> IndividualRow | LifeCheckpoint:
     """Develop, learn (infancy) and evaluate one individual; the row to store.
 
     ``executor`` runs the episodes of each learner batch in parallel (None: in this process).
+    With ``pause_at`` the infancy stops at its first checkpoint holding at least that many
+    evaluations and the life returns it (a :class:`~ecosystem.life.life_checkpoint.
+    LifeCheckpoint`); ``resume`` goes on from one. A chain of parts gives the row of one
+    uninterrupted life (:mod:`ecosystem.life.life_checkpoint`).
     """
-    started = time.perf_counter()
+    started = time.perf_counter() - (resume.wall_s if resume is not None else 0.0)
     try:
         body = embody(conception.body_json, conception.brain_json, settings.brain)
     except EmbodimentError as error:
@@ -138,7 +148,8 @@ def live(
     try:
         if settings.inheritance == "darwinian" or body.brain.n_parameters == 0:
             return _evaluated_as_born(conception, body, settings, descriptors, started)
-        return _learned(conception, body, settings, descriptors, started, executor)
+        return _learned(conception, body, settings, descriptors, started, executor,
+                        resume=resume, pause_at=pause_at)
     except TolError as error:  # SimError, BrainError, LearnerError: this body's life failed
         return _failed(conception, f"life: {type(error).__name__}: {error}", started, descriptors)
 
@@ -190,8 +201,11 @@ def _learned(
     descriptors: dict[str, float],
     started: float,
     executor: Executor | None,
-) -> IndividualRow:
-    from ecosystem.life.infancy import learn
+    *,
+    resume: LifeCheckpoint | None,
+    pause_at: int | None,
+) -> IndividualRow | LifeCheckpoint:
+    from ecosystem.life.infancy import InfancyPause, learn_part
     from ecosystem.life.learner_setup import make_infancy_learner
 
     try:
@@ -208,7 +222,7 @@ def _learned(
         )
     except TolError as error:
         return _failed(conception, f"learner: {error}", started, descriptors)
-    result = learn(
+    result = learn_part(
         body.plan,
         setup.brain,
         setup.learner,
@@ -216,7 +230,17 @@ def _learned(
         episode=settings.episode,
         executor=executor,
         initial=setup.initial,
+        resume=resume.infancy if resume is not None else None,
+        pause_at=pause_at if pause_at is not None else settings.infancy.evaluations,
     )
+    if isinstance(result, InfancyPause):
+        return LifeCheckpoint(
+            individual_id=conception.id,
+            body_json=conception.body_json,
+            brain_json=conception.brain_json,
+            infancy=result,
+            wall_s=time.perf_counter() - started,
+        )
     learned = setup.brain.learned_genome(result.best_parameters)
     outcome = result.best_outcome
     return _row(

@@ -24,9 +24,9 @@ Rules of the loop (all deterministic, independent of the executor and of the num
 * **Resuming.** After every told batch the loop hands an :class:`InfancyCheckpoint` (the learner's
   saved state, the curve so far, the best so far, wall time) to the ``checkpoint`` callback.
   ``run_learning(..., resume=checkpoint)`` continues from it with the restored learner and gives
-  the same result as a run that was never interrupted. This is an API for resumable infancy: the
-  run store (:mod:`ecosystem.experiment.store`) does not store checkpoints yet, so a killed run
-  resumes at the last whole individual, not mid-infancy.
+  the same result as a run that was never interrupted. :func:`learn_until` stops at the first
+  checkpoint at or after ``pause_at`` evaluations and returns it, so a caller can store it and
+  go on later (a population run stores them in its run store: :mod:`ecosystem.life.population`).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ class InfancyCheckpoint:
     """The state of an infancy between two batches: enough to resume it exactly.
 
     ``learner_state`` is :func:`learners.base.save_state` of the learner after its last tell.
-    Picklable, so a caller may keep it (the run store does not, yet; see the module doc).
+    Picklable, so a caller may keep it (population runs keep it in their run store).
     """
 
     learner_name: str
@@ -193,6 +193,41 @@ def run_learning(
     ``evaluate_batch`` maps a list of candidates to their fitness, in order. ``initial`` is the
     born parameters (evaluated first; None: the learner's first candidate).
     """
+    result = _learning_loop(learner, evaluate_batch, evaluations=evaluations, initial=initial,
+                            resume=resume, checkpoint=checkpoint, pause_at=None)
+    assert isinstance(result, LearningResult)  # never paused without pause_at
+    return result
+
+
+def learn_until(
+    learner: Learner,
+    evaluate_batch: BatchEvaluator,
+    *,
+    evaluations: int,
+    pause_at: int,
+    initial: Candidate | None = None,
+    resume: InfancyCheckpoint | None = None,
+) -> LearningResult | InfancyCheckpoint:
+    """:func:`run_learning` that stops at the first checkpoint holding at least ``pause_at``
+    evaluations and returns it (the result instead if the budget is spent first).
+
+    ``learn_until(..., resume=that_checkpoint, pause_at=later)`` goes on from it: a chain of
+    calls gives exactly the result of one uninterrupted :func:`run_learning`.
+    """
+    return _learning_loop(learner, evaluate_batch, evaluations=evaluations, initial=initial,
+                          resume=resume, checkpoint=None, pause_at=pause_at)
+
+
+def _learning_loop(
+    learner: Learner,
+    evaluate_batch: BatchEvaluator,
+    *,
+    evaluations: int,
+    initial: Candidate | None,
+    resume: InfancyCheckpoint | None,
+    checkpoint: Callable[[InfancyCheckpoint], None] | None,
+    pause_at: int | None,
+) -> LearningResult | InfancyCheckpoint:
     total = check_budget(evaluations)
     started = time.perf_counter()
     if resume is not None:
@@ -214,6 +249,8 @@ def run_learning(
         learner.tell(batch, fitness[len(extra) :])
         if checkpoint is not None:
             checkpoint(tracker.checkpoint(learner, started))
+        if pause_at is not None and tracker.remaining > 0 and len(tracker.curve) >= pause_at:
+            return tracker.checkpoint(learner, started)
     final = tracker.checkpoint(learner, started)
     if final.best_parameters is None or final.initial_parameters is None:
         raise LearnerError("the learning loop ended without an evaluation")
@@ -242,6 +279,7 @@ __all__ = [
     "InfancyCheckpoint",
     "LearningResult",
     "check_budget",
+    "learn_until",
     "restore_learner",
     "run_learning",
     "same_candidate",

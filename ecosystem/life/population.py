@@ -23,7 +23,10 @@ stored individuals. So :func:`evolve` simply walks the run from the start: indiv
 the store are taken from it (their stored genome is checked against the re-conceived one), the
 others live and are committed one by one as they finish. A run killed at any moment and started
 again therefore loses nothing, duplicates nothing, and ends exactly where an uninterrupted run
-ends.
+ends. Infancies resume in their middle: a life runs in parts of
+``execution.infancy_checkpoint_every`` evaluations; after each part the main process stores the
+life's checkpoint (:mod:`ecosystem.life.life_checkpoint`) and lets it go on, and a resumed run
+starts each unfinished life from its stored checkpoint (checked to be the same genotype).
 
 **Parallelism.** Generational runs let all children of a generation live in parallel (one task
 per child through the executor; each infancy runs its episodes in its worker). Steady-state runs
@@ -36,7 +39,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Executor, Future, as_completed
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -45,6 +48,7 @@ import numpy as np
 from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
+from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""
@@ -66,9 +70,18 @@ class Conceiver(Protocol):
 
 
 class LiveFunction(Protocol):
+    """:func:`ecosystem.life.individual.live`: a life, or a part of one when ``pause_at`` is
+    given (then a :class:`LifeCheckpoint` may come back, and ``resume`` goes on from it)."""
+
     def __call__(
-        self, conception: Conception, settings: LifeSettings, executor: Executor | None = ...
-    ) -> IndividualRow: ...
+        self,
+        conception: Conception,
+        settings: LifeSettings,
+        executor: Executor | None = ...,
+        *,
+        resume: LifeCheckpoint | None = ...,
+        pause_at: int | None = ...,
+    ) -> IndividualRow | LifeCheckpoint: ...
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -198,6 +211,7 @@ class _Session:
     stored: dict[int, IndividualRow]
     generations_stored: set[int]
     births_total: int
+    checkpoints: dict[int, LifeCheckpoint]
     resumed: int = 0
     best_fitness: float = float("-inf")
 
@@ -218,8 +232,9 @@ class _Session:
             )
 
     def commit(self, row: IndividualRow, generation: int) -> None:
-        self.store.add_individual(row)
+        self.store.add_individual(row)  # drops its checkpoint in the same transaction
         self.stored[row.id] = row
+        self.checkpoints.pop(row.id, None)
         self.best_fitness = max(self.best_fitness, row.fitness)
         self.report(generation)
 
@@ -246,14 +261,68 @@ class _Session:
         pending = [c for c in conceptions if self.known(c) is None]
         if self.executor is None or len(pending) <= 1:
             for conception in pending:
-                self.commit(self.live(conception, self.settings, self.executor), generation)
+                self.commit(self.live_here(conception), generation)
         else:
-            futures: dict[Future[IndividualRow], Conception] = {
-                self.executor.submit(self.live, c, self.settings): c for c in pending
+            running: dict[Future[IndividualRow | LifeCheckpoint], Conception] = {
+                self.submit_part(c, self.checkpoint_of(c)): c for c in pending
             }
-            for future in as_completed(futures):
-                self.commit(future.result(), generation)
+            while running:
+                done, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in done:
+                    conception = running.pop(future)
+                    result = future.result()
+                    if isinstance(result, LifeCheckpoint):
+                        self.keep_checkpoint(result)
+                        running[self.submit_part(conception, result)] = conception
+                    else:
+                        self.commit(result, generation)
         return [self.stored[c.id] for c in conceptions]
+
+    def live_here(self, conception: Conception) -> IndividualRow:
+        """The life of ``conception`` in this process (its batches through the executor), part
+        after part, each checkpoint stored."""
+        resume = self.checkpoint_of(conception)
+        while True:
+            result = self.live(conception, self.settings, self.executor, resume=resume,
+                               pause_at=self.pause_at(resume))
+            if not isinstance(result, LifeCheckpoint):
+                return result
+            self.keep_checkpoint(result)
+            resume = result
+
+    def submit_part(
+        self, conception: Conception, resume: LifeCheckpoint | None
+    ) -> Future[IndividualRow | LifeCheckpoint]:
+        """The next part of the life of ``conception``, in a worker."""
+        assert self.executor is not None
+        return self.executor.submit(self.live, conception, self.settings, resume=resume,
+                                    pause_at=self.pause_at(resume))
+
+    def pause_at(self, resume: LifeCheckpoint | None) -> int | None:
+        """Where the next part of a life stops (None: it runs to its end)."""
+        every = self.config.execution.infancy_checkpoint_every
+        if every == 0:
+            return None
+        return (resume.evaluations if resume is not None else 0) + every
+
+    def keep_checkpoint(self, checkpoint: LifeCheckpoint) -> None:
+        self.store.save_checkpoint(checkpoint_row(checkpoint))
+        self.checkpoints[checkpoint.individual_id] = checkpoint
+
+    def checkpoint_of(self, conception: Conception) -> LifeCheckpoint | None:
+        """The stored checkpoint of ``conception``, checked to be the same genotype."""
+        checkpoint = self.checkpoints.get(conception.id)
+        if checkpoint is None:
+            return None
+        if (checkpoint.body_json, checkpoint.brain_json) != (
+            conception.body_json, conception.brain_json
+        ):
+            raise StoreError(
+                f"{self.store.directory}: the infancy checkpoint of individual {conception.id} "
+                "is of another genotype than the one this run conceives again: the run was "
+                "made by different code or config"
+            )
+        return checkpoint
 
     def close_generation(
         self, generation: int, population: Sequence[IndividualRow], births: int
@@ -288,6 +357,10 @@ def evolve(
         signature=signature,
         stored=stored,
         generations_stored={g.generation for g in store.generations()},
+        checkpoints={
+            key: checkpoint_from_row(row, str(store.directory))
+            for key, row in store.checkpoints().items()
+        },
         births_total=total_births(config),
         resumed=len(stored),
         best_fitness=max((row.fitness for row in stored.values()), default=float("-inf")),
@@ -336,7 +409,7 @@ def _steady_state(session: _Session, population: list[IndividualRow]) -> list[In
         )
         child = session.known(conception)
         if child is None:
-            child = session.live(conception, session.settings, session.executor)
+            child = session.live_here(conception)
             session.commit(child, generation)
         population = [*population, child]
         dead = dies(p.death, population)

@@ -18,6 +18,7 @@ from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import Conception, LifeSettings, Stream, rng_for
 from ecosystem.life.inheritance import inherited_brain_json
+from ecosystem.life.life_checkpoint import LifeCheckpoint
 from ecosystem.life.reproduction import select_parents
 
 TARGET = 0.7
@@ -63,9 +64,15 @@ def fake_fitness(brain: np.ndarray) -> float:
 
 
 def fake_live(
-    conception: Conception, settings: LifeSettings, executor: Executor | None = None
+    conception: Conception,
+    settings: LifeSettings,
+    executor: Executor | None = None,
+    *,
+    resume: LifeCheckpoint | None = None,
+    pause_at: int | None = None,
 ) -> IndividualRow:
-    """Infancy = a few steps of gradient ascent (deterministic); darwinian = evaluate as born."""
+    """Infancy = a few steps of gradient ascent (deterministic); darwinian = evaluate as born.
+    Lives in one part (``resume`` and ``pause_at`` are accepted and never used)."""
     born = np.array(json.loads(conception.brain_json))
     curve = [fake_fitness(born)]
     learned = born.copy()

@@ -119,6 +119,79 @@ def test_sigkill_mid_generation_then_resume_equals_uninterrupted(
     assert essence(run_dir) == essence(reference_run)
 
 
+MID_INFANCY = """
+[experiment]
+name = "infancies"
+seed = 8
+[population]
+mu = 2
+offspring = 2
+generations = 1
+[body]
+max_modules = 5
+[infancy]
+evaluations = 12
+[episode]
+seconds = 1.0
+settle_s = 0.1
+[recording]
+rrd = false
+[execution]
+workers = 2
+infancy_checkpoint_every = 3
+"""
+
+
+def _checkpoint_count(db: Path) -> int:
+    try:
+        connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=1.0)
+        try:
+            return int(connection.execute(
+                "SELECT COUNT(*) FROM infancy_checkpoints").fetchone()[0])
+        finally:
+            connection.close()
+    except sqlite3.OperationalError:
+        return 0
+
+
+def test_sigkill_mid_infancy_resumes_mid_infancy_and_equals_uninterrupted(
+    tmp_path: Path,
+) -> None:
+    config = tmp_path / "infancies.toml"
+    config.write_text(MID_INFANCY)
+    reference = tmp_path / "reference"  # without checkpoints: the interval changes nothing
+    assert main(["evolve", str(config), "--run", str(reference),
+                 "--set", "execution.infancy_checkpoint_every=0"]) == 0
+    run_dir = tmp_path / "killed"
+    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(config),
+               "--run", str(run_dir)]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 120
+    try:
+        while _checkpoint_count(run_dir / "run.sqlite") < 1 and time.monotonic() < deadline:
+            assert process.poll() is None, "the run ended before it could be killed"
+            time.sleep(0.005)
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)  # the run and its worker processes
+        process.wait()
+    with RunStore.open(run_dir) as store:
+        checkpoints = store.checkpoints()
+        unfinished = [c for c in checkpoints if c not in store.stored_ids()]
+    assert unfinished, "killed between infancies, not in the middle of one"
+    assert all(0 < row.evaluations < 12 for row in checkpoints.values())
+    assert main(["evolve", "--run", str(run_dir), "--resume"]) == 0
+    with RunStore.open(run_dir) as store:
+        assert store.checkpoints() == {}
+    assert essence(run_dir) == essence(reference)
+    assert _terms(run_dir) == _terms(reference)
+
+
+def _terms(directory: Path) -> list[dict[str, float]]:
+    with RunStore.open(directory) as store:
+        return [row.terms for row in store.individuals()]
+
+
 def test_dask_local_cluster_with_two_workers_gives_the_same_run(
     reference_run: Path, tiny_config: Path, tmp_path: Path
 ) -> None:

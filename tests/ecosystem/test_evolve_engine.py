@@ -95,7 +95,7 @@ class Crash(Exception):
 def crashing_live(limit: int):  # type: ignore[no-untyped-def]
     calls = {"n": 0}
 
-    def live(conception, settings, executor=None):  # type: ignore[no-untyped-def]
+    def live(conception, settings, executor=None, **_parts):  # type: ignore[no-untyped-def]
         calls["n"] += 1
         if calls["n"] > limit:
             raise Crash

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ecosystem.life.learning import InfancyCheckpoint, run_learning, same_candidate
+from ecosystem.life.learning import InfancyCheckpoint, learn_until, run_learning, same_candidate
 from learners.base import Best, LearnerError
 
 
@@ -137,3 +137,16 @@ def test_resume_refuses_another_learner_or_a_smaller_budget() -> None:
         run_learning(other, sphere_batch, evaluations=7, resume=checkpoints[-1])
     with pytest.raises(LearnerError, match="more than the budget of 3"):
         run_learning(fresh(), sphere_batch, evaluations=3, resume=checkpoints[-1])
+
+
+def test_a_chain_of_parts_equals_one_uninterrupted_run() -> None:
+    uninterrupted = run_learning(fresh(seed=5), sphere_batch, evaluations=14, initial=X0)
+    part = learn_until(fresh(seed=5), sphere_batch, evaluations=14, initial=X0, pause_at=5)
+    stops = []
+    while isinstance(part, InfancyCheckpoint):
+        stops.append(part.evaluations)
+        part = learn_until(fresh(seed=99), sphere_batch, evaluations=14, initial=X0,
+                           resume=part, pause_at=part.evaluations + 5)
+    assert stops == [7, 13]  # the first told batch at or after 5, then after 7 + 5 = 12
+    assert part.curve == uninterrupted.curve
+    np.testing.assert_array_equal(part.best_parameters, uninterrupted.best_parameters)
