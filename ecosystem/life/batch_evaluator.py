@@ -38,9 +38,9 @@ class ExecutorBatchEvaluator:
     With ``executor=None`` the episodes run one after the other in this process, and so does a
     batch of one candidate (a (1+1)-ES asks one at a time): shipping it to a worker would only
     add the round trip, and the pool's processes never start for a learner that cannot use
-    them. ``progress`` is called after every finished episode. The outcome of the best episode so far (first wins
-    ties, like :func:`run_learning`) is kept in :attr:`best_outcome`; a resumed infancy passes
-    the best so far as ``best_fitness`` and ``best_outcome``.
+    them. ``progress`` is called after every finished episode. The outcome of the best episode
+    so far (first wins ties, like :func:`run_learning`) is kept in :attr:`best_outcome`; a
+    resumed infancy passes the best so far as ``best_fitness`` and ``best_outcome``.
     """
 
     def __init__(
