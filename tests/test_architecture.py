@@ -147,8 +147,30 @@ def test_every_ecosystem_folder_is_a_known_layer() -> None:
     assert files == {"__init__"}, f"ecosystem/ holds modules outside its layers: {sorted(files)}"
 
 
-def test_ecosystem_top_level_imports_nothing() -> None:
-    assert not imported_names(ROOT / "ecosystem" / "__init__.py")
+TOP_LEVEL_IMPORTS = {
+    "__future__", "__future__.annotations", "typing", "typing.TYPE_CHECKING", "typing.Any",
+    "importlib.metadata", "importlib.metadata.PackageNotFoundError", "importlib.metadata.version",
+    "tomllib", "pathlib", "pathlib.Path",
+    "ecosystem.runs", "ecosystem.runs.evolution", "ecosystem.runs.evolution.EvolutionRun",
+    "ecosystem.runs.evolution.run_evolution",
+}
+"""``import ecosystem`` loads nothing of the project: its top level finds its version and, on
+first use only, loads the Python API of runs (:mod:`ecosystem.runs.evolution`)."""
+
+
+def test_ecosystem_top_level_imports_only_its_version_and_the_lazy_api() -> None:
+    assert imported_names(ROOT / "ecosystem" / "__init__.py") <= TOP_LEVEL_IMPORTS
+
+
+def test_importing_ecosystem_loads_none_of_its_layers() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, ecosystem; "
+            "print(sorted(m for m in sys.modules if m.startswith('ecosystem.')))")
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True, cwd=ROOT).stdout.strip()
+    assert loaded == "[]"
 
 
 def test_ecosystem_layers_import_only_themselves_and_below() -> None:

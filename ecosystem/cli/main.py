@@ -42,7 +42,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from ecosystem import __version__
+
     parser = OneLineParser(prog="tol", description="Triangle of Life")
+    parser.add_argument("--version", action="version", version=f"tol {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         command_parser = sub.add_parser(name, help=help_text, description=help_text)
