@@ -18,11 +18,11 @@ section unless one is passed; the worker processes never import the calling scri
 from __future__ import annotations
 
 import dataclasses
-import multiprocessing
 import os
 import sys
 from collections.abc import Iterator
 from concurrent.futures import Executor
+from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -159,8 +159,16 @@ def _run(
                 store = RunStore.create(target, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and copy
-            final = evolve(config, store, conceiver=Breeder(config=config), live=live,
-                           executor=running, progress=progress)
+            try:
+                final = evolve(config, store, conceiver=Breeder(config=config), live=live,
+                               executor=running, progress=progress)
+            except BrokenProcessPool as error:  # only a caller's pool: ours retries
+                raise EvolutionError(
+                    f"the worker processes of the executor passed died ({error}); a pool that "
+                    "re-imports the main script in its workers cannot run a script without "
+                    "`if __name__ == \"__main__\":` (ecosystem.runs.executors.make_executor "
+                    "can); the run can be resumed"
+                ) from None
             recording = _record(store, config)
     finally:
         if store is not None:
@@ -199,10 +207,14 @@ def _record(store: RunStore, config: EvolveConfig) -> Path | None:
 def _refuse_inside_a_starting_worker() -> None:
     """EvolutionError when a worker process, while it starts, runs the parent's script again
     (an executor that imports ``__main__`` in its workers, e.g. a plain ``spawn`` pool)."""
-    main = sys.modules.get("__main__")
-    if multiprocessing.parent_process() is not None and getattr(main, "__name__", "") == (
-        "__mp_main__"
-    ):
+    frame = sys._getframe(1)
+    while frame is not None:  # the script's top level runs as __mp_main__ in such a worker
+        if frame.f_code.co_name == "<module>" and frame.f_globals.get("__name__") == (
+            "__mp_main__"
+        ):
+            break
+        frame = frame.f_back
+    if frame is not None:
         raise EvolutionError(
             "run_evolution was called by a worker process importing the main script; the "
             "executor passed re-runs scripts in its workers: use ecosystem.runs.executors."
