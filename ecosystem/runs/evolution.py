@@ -26,6 +26,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from types import FrameType
 from typing import Any
 
 from ecosystem.experiment.config import ConfigError, EvolveConfig
@@ -207,7 +208,7 @@ def _record(store: RunStore, config: EvolveConfig) -> Path | None:
 def _refuse_inside_a_starting_worker() -> None:
     """EvolutionError when a worker process, while it starts, runs the parent's script again
     (an executor that imports ``__main__`` in its workers, e.g. a plain ``spawn`` pool)."""
-    frame = sys._getframe(1)
+    frame: FrameType | None = sys._getframe(1)
     while frame is not None:  # the script's top level runs as __mp_main__ in such a worker
         if frame.f_code.co_name == "<module>" and frame.f_globals.get("__name__") == (
             "__mp_main__"

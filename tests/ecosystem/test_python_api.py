@@ -3,6 +3,7 @@ and as notebook-style code; resume, bad input and a worker that re-imports the s
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
 import subprocess
@@ -98,16 +99,15 @@ def test_resume_of_a_finished_run_changes_nothing_and_a_changed_experiment_is_re
     again = run_evolution(None, directory, resume=True)
     assert again.final_population == first.final_population
     other = with_overrides(SMALL, {"experiment.seed": 9})
-    with pytest.raises(ConfigError, match="changed experiment: experiment.seed"):
+    with pytest.raises(ConfigError, match=r"changed experiment: experiment\.seed"):
         run_evolution(other, directory, resume=True)
     with pytest.raises(StoreError, match="already holds a run"):
         run_evolution(SMALL, directory)
 
 
 def test_bad_input_is_refused_before_anything_is_written(tmp_path: Path) -> None:
-    bad = with_overrides(SMALL, {"infancy.learner": "cmaes"})
-    bad = type(bad)(**{**bad.__dict__, "infancy": type(bad.infancy)(learner="nope")})
-    with pytest.raises(ConfigError, match="infancy.learner"):
+    bad = dataclasses.replace(SMALL, infancy=dataclasses.replace(SMALL.infancy, learner="nope"))
+    with pytest.raises(ConfigError, match=r"infancy\.learner"):
         run_evolution(bad, tmp_path / "never")
     assert not (tmp_path / "never").exists()
     with pytest.raises(ConfigError, match="a new run needs a config"):
