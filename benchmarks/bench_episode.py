@@ -1,7 +1,7 @@
 """Benchmark: one gecko episode with the CPG brain against raw PyBullet stepping.
 
     python benchmarks/bench_episode.py [--body gecko] [--brain cpg] [--seconds 30] [--repeats 5]
-                                       [--solver-iterations 50] [--json]
+                                       [--solver-iterations 50] [--blas-threads 1] [--json]
 
 What is timed (median over ``--repeats``, one process, one core; wall-clock and process CPU time,
 which stays meaningful when other processes load the machine):
@@ -15,6 +15,11 @@ which stays meaningful when other processes load the machine):
   very joint targets the controller produced (precomputed lists), set once per control step with
   ``setJointMotorControlArray`` and nothing else in Python: the physics does identical work.
 * ``controller``: the brain's ``control`` calls alone (same number, synthetic sensors).
+
+``--blas-threads`` limits numpy's and scipy's BLAS (threadpoolctl) for the whole measurement:
+1 (default) is how the project runs every episode (its worker processes, and commands that run
+episodes themselves, use one BLAS thread: ``ecosystem/runs/worker_start.py``); 0 leaves BLAS as
+it loads (one thread per core), as a bare ``run_episode`` call in a fresh interpreter has it.
 
 ``sim loop overhead`` = replay loop / raw loop - 1 is what our Python adds (target <= 10 %);
 with the real brain the brain's own cost comes on top (numpy calls run cache-cold between physics
@@ -32,11 +37,13 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from anywhere, no install
 
@@ -190,15 +197,22 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--solver-iterations", type=int, default=50,
                         help="Bullet solver iterations (WorldSettings default 50)")
+    parser.add_argument("--blas-threads", type=int, default=1,
+                        help="BLAS threads for the measurement (0: as loaded; default 1, as "
+                        "the project runs episodes)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    result = run(args.body, args.brain, args.seconds, args.repeats, args.solver_iterations)
+    limit = threadpool_limits(limits=args.blas_threads) if args.blas_threads > 0 else nullcontext()
+    with limit:
+        result = run(args.body, args.brain, args.seconds, args.repeats, args.solver_iterations)
+    result["blas_threads"] = args.blas_threads
     if args.json:
         print(json.dumps(result, indent=2))
         return
     wall, cpu = result["wall_s"], result["cpu_s"]
+    threads = args.blas_threads or "as loaded"
     print(f"{args.body} + {args.brain}, {args.seconds:g} s episode, median of {args.repeats}, "
-          f"{args.solver_iterations} solver iterations "
+          f"{args.solver_iterations} solver iterations, BLAS threads {threads} "
           f"(load average {result['load_average_1min']:.1f})")
     best = result["cpu_min_s"]
     print("                           wall s    cpu s  cpu min s")
