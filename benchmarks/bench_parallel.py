@@ -141,8 +141,8 @@ def markdown(rows: list[dict[str, Any]], load: float) -> str:
     for r in rows:
         low, high = r["wall_s_range"]
         lines.append(f"| {r['workload']} | {r['setting']} | {r['wall_s']:.1f} "
-                     f"({low:.1f}-{high:.1f}) | {r['evaluations']} | {r['evaluations_per_s']:.2f} | "
-                     f"{r['speedup_over_1']:.2f} |")
+                     f"({low:.1f}-{high:.1f}) | {r['evaluations']} | "
+                     f"{r['evaluations_per_s']:.2f} | {r['speedup_over_1']:.2f} |")
     return "\n".join(lines)
 
 
