@@ -206,6 +206,11 @@ class RetryingProcessPool(Executor):
             future.result()
         self._started = True
 
+    @property
+    def started(self) -> bool:
+        """Whether the current pool's processes are running (they start at the first submit)."""
+        return self._started
+
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         with self._lock:
             if self._shutdown:

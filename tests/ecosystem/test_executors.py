@@ -111,3 +111,63 @@ def test_submit_after_shutdown_is_refused() -> None:
     pool.shutdown()
     with pytest.raises(RuntimeError, match="after shutdown"):
         pool.submit(seeded_draw, 1)
+
+
+def blas_threads() -> list[int]:
+    """The thread count of every BLAS loaded in this process."""
+    from threadpoolctl import threadpool_info
+
+    return [int(info["num_threads"]) for info in threadpool_info()
+            if info.get("user_api") == "blas"]
+
+
+def loaded_modules(names: list[str]) -> list[bool]:
+    import sys
+
+    return [name in sys.modules for name in names]
+
+
+def test_local_workers_start_together_with_one_blas_thread_and_their_imports_done() -> None:
+    from ecosystem.runs.worker_start import WORKER_MODULES
+
+    with RetryingProcessPool(2) as pool:
+        assert not pool.started  # no work, no processes
+        threads = pool.submit(blas_threads).result(timeout=120)
+        assert pool.started
+        modules = pool.submit(loaded_modules, [*WORKER_MODULES, "pybullet"]).result(timeout=60)
+    assert threads and set(threads) == {1}
+    assert all(modules)
+
+
+def test_dask_workers_have_one_blas_thread() -> None:
+    with make_executor("dask", workers=1) as executor:
+        threads = executor.submit(blas_threads).result(timeout=120)
+    assert threads and set(threads) == {1}
+
+
+def test_the_command_process_runs_with_one_blas_thread_inside_open_executor() -> None:
+    from ecosystem.runs.executors import open_executor
+
+    before = blas_threads()
+    with open_executor("local", workers=1) as executor:
+        assert executor is None
+        assert set(blas_threads()) == {1}
+    assert blas_threads() == before
+
+
+def test_main_script_hidden_hides_a_script_and_puts_it_back() -> None:
+    import sys
+    import types
+
+    from ecosystem.runs.worker_start import main_script_hidden
+
+    script = types.ModuleType("__main__")
+    script.__file__ = "/somewhere/script.py"
+    original = sys.modules["__main__"]
+    sys.modules["__main__"] = script
+    try:
+        with main_script_hidden():
+            assert getattr(sys.modules["__main__"], "__file__", None) is None
+        assert sys.modules["__main__"] is script
+    finally:
+        sys.modules["__main__"] = original

@@ -81,3 +81,18 @@ def test_rl_power_grows_the_splines_of_a_spline_brain(gecko) -> None:  # type: i
     assert result.evaluations == 3
     assert len(setup.learner.ask()[0]) == (3 + 3) * joints  # one more point per evaluation
     assert len(result.best_parameters) % joints == 0
+
+
+def test_one_candidate_batches_never_start_the_pool(gecko) -> None:  # type: ignore[no-untyped-def]
+    from ecosystem.runs.executors import RetryingProcessPool
+
+    setup = cpg_setup(gecko, "es")
+    alone = learn(gecko, setup.brain, setup.learner, evaluations=3,
+                  episode=EpisodeSettings(seconds=0.5), initial=setup.initial)
+    with RetryingProcessPool(2) as pool:
+        again = cpg_setup(gecko, "es")
+        pooled = learn(gecko, again.brain, again.learner, evaluations=3,
+                       episode=EpisodeSettings(seconds=0.5), initial=again.initial,
+                       executor=pool)
+        assert not pool.started  # the (1+1)-ES asks one candidate at a time
+    assert pooled.curve == alone.curve
