@@ -17,8 +17,10 @@ the machine's load hits them alike; ratios measured that way are fairer than the
 themselves when other processes load the machine. Reported per setting: the median over rounds
 of the wall time of the whole command (start to exit: imports, pool start, work), the
 evaluations it made, evaluations per second, and the speed-up over 1 worker; for ``learn`` also
-the learning loop's own wall time (``wall_s`` of its JSON). Results do not depend on the
-settings (checked: same curve / same stored individuals).
+the learning loop's own wall time (``wall_s`` of its JSON), and the CPU seconds per evaluation of
+the command and all its processes (read from ``/proc`` every 0.1 s while it runs: what the
+parallel settings add in work, whatever the load). Results do not depend on the settings
+(checked: same curve / same stored individuals).
 """
 
 from __future__ import annotations
@@ -56,28 +58,70 @@ class Measurement:
     wall_s: float
     evaluations: int
     inner_wall_s: float | None
+    cpu_s: float
     fingerprint: str
+
+
+TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
+
+
+def _process_tree(pid: int) -> list[int]:
+    """``pid`` and every process below it, from /proc."""
+    found, queue = [pid], [pid]
+    while queue:
+        parent = queue.pop()
+        try:
+            text = Path(f"/proc/{parent}/task/{parent}/children").read_text()
+        except OSError:
+            continue
+        children = [int(c) for c in text.split()]
+        found.extend(children)
+        queue.extend(children)
+    return found
+
+
+def _cpu_s(pid: int) -> float | None:
+    """User + system CPU seconds of process ``pid`` so far (None once it is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return (int(fields[11]) + int(fields[12])) * TICK_S
+
+
+def run_timed(command: list[str]) -> tuple[float, float, str]:
+    """(wall s, CPU s of the process tree, stdout) of ``command``, polling /proc every 0.1 s."""
+    started = time.perf_counter()
+    with tempfile.TemporaryFile("w+") as out:
+        process = subprocess.Popen(command, cwd=ROOT, stdout=out, stderr=subprocess.DEVNULL,
+                                   env=_environment())
+        cpu: dict[int, float] = {}
+        while process.poll() is None:
+            for pid in _process_tree(process.pid):
+                seen = _cpu_s(pid)
+                if seen is not None:
+                    cpu[pid] = max(cpu.get(pid, 0.0), seen)
+            time.sleep(0.1)
+        wall = time.perf_counter() - started
+        if process.returncode != 0:
+            raise RuntimeError(f"{' '.join(command)} exited with {process.returncode}")
+        out.seek(0)
+        return wall, sum(cpu.values()), out.read()
 
 
 def run_learn(setting: list[str], scratch: Path) -> Measurement:
     del scratch
-    started = time.perf_counter()
-    done = subprocess.run([*TOL, *LEARN, *setting], cwd=ROOT, capture_output=True, text=True,
-                          check=True, env=_environment())
-    wall = time.perf_counter() - started
-    report = json.loads(done.stdout)
+    wall, cpu, stdout = run_timed([*TOL, *LEARN, *setting])
+    report = json.loads(stdout)
     return Measurement(workload="learn", setting="", wall_s=wall,
                        evaluations=int(report["evaluations"]), inner_wall_s=float(report["wall_s"]),
-                       fingerprint=json.dumps(report["curve"]))
+                       cpu_s=cpu, fingerprint=json.dumps(report["curve"]))
 
 
 def run_evolve(setting: list[str], scratch: Path) -> Measurement:
     directory = scratch / f"run-{time.monotonic_ns()}"
-    started = time.perf_counter()
-    subprocess.run([*TOL, "evolve", "--run", str(directory), "--set", "recording.rrd=false",
-                    *setting], cwd=ROOT, capture_output=True, text=True, check=True,
-                   env=_environment())
-    wall = time.perf_counter() - started
+    wall, cpu, _ = run_timed([*TOL, "evolve", "--run", str(directory), "--set",
+                              "recording.rrd=false", *setting])
     connection = sqlite3.connect(directory / "run.sqlite")
     try:
         rows = connection.execute(
@@ -85,7 +129,7 @@ def run_evolve(setting: list[str], scratch: Path) -> Measurement:
     finally:
         connection.close()
     return Measurement(workload="evolve", setting="", wall_s=wall,
-                       evaluations=sum(int(r[1]) for r in rows), inner_wall_s=None,
+                       evaluations=sum(int(r[1]) for r in rows), inner_wall_s=None, cpu_s=cpu,
                        fingerprint=json.dumps([[r[0], r[2], r[3]] for r in rows]))
 
 
@@ -105,7 +149,8 @@ def measure(workloads: list[str], rounds: int) -> list[Measurement]:
                 for name, setting in SETTINGS.items():
                     one = RUNNERS[workload](setting, Path(scratch))
                     results.append(Measurement(**{**asdict(one), "setting": name}))
-                    print(f"  {workload:6s} {name:30s} {one.wall_s:7.1f} s", file=sys.stderr)
+                    print(f"  {workload:6s} {name:30s} {one.wall_s:7.1f} s wall "
+                          f"{one.cpu_s:7.1f} s cpu", file=sys.stderr)
     return results
 
 
@@ -129,6 +174,8 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
                 "evaluations": runs[0].evaluations, "evaluations_per_s": rate,
                 "speedup_over_1": rate / base,
                 "inner_wall_s": statistics.median(inner) if inner else None,
+                "cpu_s_per_evaluation": statistics.median(r.cpu_s for r in runs)
+                / runs[0].evaluations,
                 "same_results_in_every_setting": same,
             })
     return rows
@@ -136,13 +183,15 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
 
 def markdown(rows: list[dict[str, Any]], load: float) -> str:
     lines = [f"(load average at the end {load:.1f})", "",
-             "| workload | setting | wall s (range) | evaluations | evaluations/s | x 1 worker |",
-             "| --- | --- | ---: | ---: | ---: | ---: |"]
+             "| workload | setting | wall s (range) | evaluations | evaluations/s | x 1 worker "
+             "| CPU s/evaluation |",
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         low, high = r["wall_s_range"]
         lines.append(f"| {r['workload']} | {r['setting']} | {r['wall_s']:.1f} "
                      f"({low:.1f}-{high:.1f}) | {r['evaluations']} | "
-                     f"{r['evaluations_per_s']:.2f} | {r['speedup_over_1']:.2f} |")
+                     f"{r['evaluations_per_s']:.2f} | {r['speedup_over_1']:.2f} | "
+                     f"{r['cpu_s_per_evaluation']:.3f} |")
     return "\n".join(lines)
 
 
