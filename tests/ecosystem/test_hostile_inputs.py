@@ -135,6 +135,7 @@ CONFIG_BAD: dict[str, list[object]] = {
     "brain.mutation_sigma": [-1.0, 1e9],
     "infancy.evaluations": [0, 10**9],
     "execution.workers": [0, 10**6],
+    "execution.infancy_checkpoint_every": [-1, 10**9, 2.5],
     "experiment.seed": [-1],
     "experiment.inheritance": ["magic"],
     "episode.fitness": ["beauty"],
