@@ -66,15 +66,17 @@ TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
 
 
 def _process_tree(pid: int) -> list[int]:
-    """``pid`` and every process below it, from /proc."""
+    """``pid`` and every process below it, from /proc (children of every thread: Dask starts
+    its workers from its event-loop thread)."""
     found, queue = [pid], [pid]
     while queue:
         parent = queue.pop()
-        try:
-            text = Path(f"/proc/{parent}/task/{parent}/children").read_text()
-        except OSError:
-            continue
-        children = [int(c) for c in text.split()]
+        children: list[int] = []
+        for listing in Path(f"/proc/{parent}/task").glob("*/children"):
+            try:
+                children += [int(c) for c in listing.read_text().split()]
+            except OSError:
+                continue
         found.extend(children)
         queue.extend(children)
     return found
