@@ -63,6 +63,29 @@ record_id = _in_range(1, 2**63 - 1)
 worker_count = _in_range(1, MAX_WORKERS)
 """An integer in [1, MAX_WORKERS] (worker processes)."""
 
+port = _in_range(1, 65535)
+"""A TCP port."""
+
+frame_rate = _in_range(1, 240)
+"""Video frames per second, in [1, 240]."""
+
+MAX_FRAME_SIDE = 4096
+"""The widest and tallest video frame (pixels)."""
+
+
+def frame_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, each even and in [16, MAX_FRAME_SIDE] (H.264 wants even)."""
+    parts = text.lower().split("x")
+    if len(parts) != 2:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 640x480, got {text!r}")
+    width, height = (_integer(part) for part in parts)
+    for value in (width, height):
+        if not 16 <= value <= MAX_FRAME_SIDE or value % 2:
+            raise argparse.ArgumentTypeError(
+                f"width and height must be even integers in [16, {MAX_FRAME_SIDE}], got {text}"
+            )
+    return width, height
+
 
 def seed(text: str) -> int:
     """A root random seed: an integer with 0 <= seed < 2**63."""
@@ -99,7 +122,10 @@ __all__ = [
     "MAX_WORKERS",
     "SEED_LIMIT",
     "episode_seconds",
+    "frame_rate",
+    "frame_size",
     "non_negative_int",
+    "port",
     "positive_float",
     "positive_int",
     "record_id",

@@ -2,8 +2,9 @@
 
     tol evolve [CONFIG] [--run DIR] [--resume] [--inheritance darwinian|baldwinian|lamarckian]
                [--workers K] [--executor local|dask] [--scheduler ADDR] [--seed S]
-               [--set KEY=VALUE ...]
-    tol replay RUN --individual ID [--rrd OUT] [--json]
+               [--set KEY=VALUE ...] [--connect [URL] | --serve [--grpc-port P] [--web-port P]]
+    tol replay RUN (--individual ID [--mp4 OUT [--fps F] [--size WxH]] | --generation G | --all)
+               [--rrd OUT] [--json]
     tol report RUN [--png OUT] [--json]
 
 ``tol evolve`` without CONFIG runs the built-in default experiment, which is exactly
@@ -12,6 +13,16 @@ A progress bar (generation, births, best fitness, ETA) goes to stderr. ``--resum
 run that was interrupted (even by kill -9) with the config stored in it; giving a CONFIG or
 options that change the experiment is an error (``--workers``, ``--executor`` and
 ``--scheduler`` may change: they do not change results).
+
+The run recording ``RUN/run.rrd`` grows as each generation is stored (valid after a kill at any
+moment; a resumed run appends what follows, :mod:`ecosystem.runs.run_recording`). ``--connect
+[URL]`` streams it to a running Rerun viewer as well, ``--serve`` serves a viewer from the run
+and prints the address to open (:mod:`ecosystem.cli.live`).
+
+``tol replay`` re-simulates stored individuals: ``--individual ID`` into
+``RUN/individual-ID.rrd`` (and with ``--mp4 OUT`` a video, rendered off-screen), ``--generation
+G`` or ``--all`` into one file (``RUN/generation-G.rrd``, ``RUN/all.rrd``) with one entity per
+individual (``individuals/<id>``).
 """
 
 from __future__ import annotations
@@ -23,7 +34,16 @@ from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.arguments import record_id, seed, worker_count
+from ecosystem.cli.arguments import (
+    frame_rate,
+    frame_size,
+    non_negative_int,
+    record_id,
+    seed,
+    worker_count,
+)
+from ecosystem.cli.errors import UserError
+from ecosystem.cli.live import add_live_arguments, check_live_arguments, live_viewer
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
@@ -34,18 +54,36 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     if command == "evolve":
         _evolve_arguments(parser)
     elif command == "replay":
-        parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
-        parser.add_argument("--individual", type=record_id, required=True, metavar="ID",
-                            help="id of the stored individual")
-        parser.add_argument("--rrd", type=Path, default=None,
-                            help="recording to write (default RUN/individual-ID.rrd)")
-        parser.add_argument("--json", action="store_true", help="print one JSON object")
+        _replay_arguments(parser)
     else:
         parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
         parser.add_argument("--png", type=Path, default=None,
                             help="fitness plot to write (default RUN/fitness.png)")
         parser.add_argument("--json", action="store_true",
                             help="print one JSON object (individuals, generations) instead")
+
+
+def _replay_arguments(parser: argparse.ArgumentParser) -> None:
+    from ecosystem.runs.video import DEFAULT_FPS, DEFAULT_SIZE
+
+    parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument("--individual", type=record_id, metavar="ID",
+                       help="id of the stored individual")
+    which.add_argument("--generation", type=non_negative_int, metavar="G",
+                       help="every individual born in generation G, into one file")
+    which.add_argument("--all", action="store_true", help="every individual, into one file")
+    parser.add_argument("--rrd", type=Path, default=None,
+                        help="recording to write (default RUN/individual-ID.rrd, "
+                        "RUN/generation-G.rrd, RUN/all.rrd)")
+    parser.add_argument("--mp4", type=Path, default=None, metavar="OUT",
+                        help="with --individual: also render the episode to this MP4 video")
+    parser.add_argument("--fps", type=frame_rate, default=DEFAULT_FPS,
+                        help=f"video frames per second (--mp4; {DEFAULT_FPS})")
+    parser.add_argument("--size", type=frame_size, default=DEFAULT_SIZE, metavar="WxH",
+                        help=f"video frame size in pixels (--mp4; {DEFAULT_SIZE[0]}x"
+                        f"{DEFAULT_SIZE[1]})")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
 def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
@@ -66,6 +104,7 @@ def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
                         help="Dask scheduler address tcp://HOST:PORT (implies --executor dask)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override any config key, e.g. population.mu=8 (repeatable)")
+    add_live_arguments(parser, "RUN/run.rrd")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -140,18 +179,19 @@ def run_evolve(args: argparse.Namespace) -> int:
         check_new_run_directory(directory)
     _announce(config)
     try:
-        with _executor(config) as executor:
+        check_live_arguments(args, config.recording.rrd)
+        with live_viewer(args) as live, _executor(config) as executor:
             if store is None:
                 store = RunStore.create(directory, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and the copy
             print(f"run directory: {directory}", flush=True)
-            final = _evolve_in(store, config, executor)
-            rrd = _record(store, config)
+            recording = _recording(store, config, None if live is None else live.url)
+            final = _evolve_in(store, config, executor, recording)
     finally:
         if store is not None:
             store.close()
-    _print_outcome(directory, final, rrd)
+    _print_outcome(directory, final, None if recording is None else recording.path)
     return 0
 
 
@@ -200,7 +240,7 @@ def _sections() -> tuple[str, ...]:
     return tuple(f.name for f in dataclasses.fields(EvolveConfig))
 
 
-def _evolve_in(store: Any, config: EvolveConfig, executor: Any) -> list[Any]:
+def _evolve_in(store: Any, config: EvolveConfig, executor: Any, recording: Any) -> list[Any]:
     from ecosystem.life.individual import live
     from ecosystem.life.population import evolve, total_births
     from ecosystem.life.reproduction import Breeder
@@ -213,6 +253,7 @@ def _evolve_in(store: Any, config: EvolveConfig, executor: Any) -> list[Any]:
             live=live,
             executor=executor,
             progress=bar.update,
+            on_generation=None if recording is None else recording.generation_stored,
         )
 
 
@@ -226,13 +267,16 @@ def _executor(config: EvolveConfig) -> AbstractContextManager[Executor | None]:
     return open_executor(execution.executor, workers=workers, scheduler=scheduler)
 
 
-def _record(store: Any, config: EvolveConfig) -> Path | None:
+def _recording(store: Any, config: EvolveConfig, live_url: str | None) -> Any:
+    """The run recording (None when ``recording.rrd`` is off), holding every generation stored
+    so far (a resumed run records what a kill left unrecorded)."""
     if not config.recording.rrd:
         return None
-    from ecosystem.experiment.store import RRD_NAME
-    from ecosystem.runs.run_recording import write_run_recording
+    from ecosystem.runs.run_recording import RunRecording
 
-    return write_run_recording(store, config, store.directory / RRD_NAME)
+    recording = RunRecording(store, config, live_url=live_url)
+    recording.catch_up()
+    return recording
 
 
 def _print_outcome(directory: Path, final: list[Any], rrd: Path | None) -> None:
@@ -266,12 +310,25 @@ class RunProgressBar(StderrProgress):
 
 def run_replay(args: argparse.Namespace) -> int:
     from ecosystem.experiment.store import open_run
-    from ecosystem.runs.run_recording import replay_individual
 
+    if args.mp4 is not None and args.individual is None:
+        raise UserError("--mp4 films one individual: give --individual ID")
     with open_run(args.run) as store:
-        row = store.individual(args.individual)
-        path = args.rrd if args.rrd is not None else store.directory / f"individual-{row.id}.rrd"
-        replay = replay_individual(store, row, writable_output(path))
+        if args.individual is not None:
+            return _replay_one(args, store)
+        return _replay_many(args, store)
+
+
+def _replay_one(args: argparse.Namespace, store: Any) -> int:
+    from ecosystem.runs.replay import replay_individual
+
+    row = store.individual(args.individual)
+    path = args.rrd if args.rrd is not None else store.directory / f"individual-{row.id}.rrd"
+    path = writable_output(path, "--rrd" if args.rrd is not None else None)
+    mp4 = None if args.mp4 is None else writable_output(args.mp4, "--mp4")
+    replay = replay_individual(store, row, path)
+    if mp4 is not None:
+        replay.update(_film(store, row, mp4, args))
     if args.json:
         print(json.dumps(replay))
     else:
@@ -279,7 +336,41 @@ def run_replay(args: argparse.Namespace) -> int:
         print(f"individual {row.id}: replayed fitness {replay['replayed_fitness']:.6f} "
               f"({same}: {replay['stored_fitness']:.6f}); reason {replay['reason']}")
         print(f"recording: {replay['rrd']}")
+        if mp4 is not None:
+            print(f"video: {mp4} ({replay['frames']} frames, {args.fps} fps, "
+                  f"{args.size[0]}x{args.size[1]})")
     return 0 if replay["same_fitness"] else 1
+
+
+def _film(store: Any, row: Any, mp4: Path, args: argparse.Namespace) -> dict[str, Any]:
+    from ecosystem.experiment.config import parse_config
+    from ecosystem.runs.replay import replay_outcome
+    from ecosystem.runs.video import FilmRecorder, film_settings
+
+    config = parse_config(store.config_toml, source=f"{store.directory}/config")
+    film = FilmRecorder(fps=args.fps, size=args.size)
+    sample_hz = film_settings(config.episode).sample_hz
+    replay_outcome(row, config, recorder=film, sample_hz=sample_hz)
+    return {"mp4": str(mp4), "frames": film.write(mp4)}
+
+
+def _replay_many(args: argparse.Namespace, store: Any) -> int:
+    from ecosystem.runs.replay import replay_individuals, rows_of_generation
+
+    name = "all" if args.all else f"generation-{args.generation}"
+    rows = rows_of_generation(store, None if args.all else args.generation)
+    path = args.rrd if args.rrd is not None else store.directory / f"{name}.rrd"
+    path = writable_output(path, "--rrd" if args.rrd is not None else None)
+    replay = replay_individuals(store, rows, path, name=name)
+    if args.json:
+        print(json.dumps(replay))
+    else:
+        skipped = replay["not_replayable"]
+        note = f" ({len(skipped)} without a body: {skipped})" if skipped else ""
+        print(f"{len(rows)} individuals (ids {rows[0].id}..{rows[-1].id}) under "
+              f"individuals/<id>{note}")
+        print(f"recording: {replay['rrd']}")
+    return 0
 
 
 # ----------------------------------------------------------------------------- report

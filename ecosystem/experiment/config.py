@@ -158,11 +158,13 @@ def default_episode() -> EpisodeSettings:
 
 @dataclass(frozen=True, kw_only=True)
 class RecordingConfig:
-    """The run recording: ``rrd`` writes ``run.rrd`` in the run directory at the end of a run,
-    with the statistics, the lineage and (``best_episodes``) each generation's best episode."""
+    """The run recording: ``rrd`` appends each generation to ``run.rrd`` in the run directory
+    as the run stores it (statistics, lineage), with each generation's best episode
+    (``best_episodes``) and every individual's episode (``all_episodes``)."""
 
     rrd: bool = True
     best_episodes: bool = True
+    all_episodes: bool = True
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -84,6 +84,8 @@ class RunProgress:
 
 
 ProgressCallback = Callable[[RunProgress], None]
+GenerationCallback = Callable[[GenerationRow], None]
+"""Called with each generation's statistics right after the store committed them."""
 
 
 def total_births(config: EvolveConfig) -> int:
@@ -194,6 +196,7 @@ class _Session:
     live: LiveFunction
     executor: Executor | None
     progress: ProgressCallback | None
+    on_generation: GenerationCallback | None
     signature: Signature
     stored: dict[int, IndividualRow]
     generations_stored: set[int]
@@ -264,6 +267,8 @@ class _Session:
         row = generation_row(generation, population, self.stored, births, self.signature)
         self.store.add_generation(row)
         self.generations_stored.add(generation)
+        if self.on_generation is not None:
+            self.on_generation(row)
 
 
 def evolve(
@@ -274,9 +279,11 @@ def evolve(
     live: LiveFunction,
     executor: Executor | None = None,
     progress: ProgressCallback | None = None,
+    on_generation: GenerationCallback | None = None,
     signature: Signature = body_signature,
 ) -> list[IndividualRow]:
-    """Run (or resume) the evolution of ``config`` into ``store``; the final population."""
+    """Run (or resume) the evolution of ``config`` into ``store``; the final population.
+    ``on_generation`` is called with each generation this session stores."""
     stored = {row.id: row for row in store.individuals()}
     session = _Session(
         config=config,
@@ -285,6 +292,7 @@ def evolve(
         live=live,
         executor=executor,
         progress=progress,
+        on_generation=on_generation,
         signature=signature,
         stored=stored,
         generations_stored={g.generation for g in store.generations()},
@@ -348,6 +356,7 @@ def _steady_state(session: _Session, population: list[IndividualRow]) -> list[In
 
 __all__ = [
     "Conceiver",
+    "GenerationCallback",
     "LiveFunction",
     "ProgressCallback",
     "RunProgress",

@@ -40,12 +40,12 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
-import rerun.blueprint as rrb
 
 from bodies.plan import BodyPlan
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.arena_store import ArenaEvent, CensusRow
 from ecosystem.life.arena.resident import Resident
+from ecosystem.runs.blueprints import arena_blueprint
 from ecosystem.runs.recorder import APPLICATION_ID, SIM_TIME
 from ecosystem.sim.arena import ArenaSettings
 from ecosystem.sim.episode import CHECK_HZ
@@ -220,23 +220,6 @@ def _pose_update(kind: str, centres: np.ndarray, quats: np.ndarray) -> Any:
 
 
 # ---------------------------------------------------------------------- the recording
-
-
-def arena_blueprint() -> rrb.Blueprint:
-    """3D arena on the left; population, fitness, text log and family graph on the right."""
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(name="arena", origin="arena"),
-            rrb.Vertical(
-                rrb.TimeSeriesView(name="population", origin="population"),
-                rrb.TimeSeriesView(name="fitness (cm/s)", origin="fitness"),
-                rrb.TextLogView(name="events", origin="log"),
-                rrb.GraphView(name="family", origin="family"),
-            ),
-            column_shares=[3, 2],
-        ),
-        collapse_panels=False,
-    )
 
 
 class ArenaRecording:

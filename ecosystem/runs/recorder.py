@@ -17,6 +17,12 @@ timeline (seconds since the start of the episode, after settling):
 * ``P/fitness``: the fitness, reason and terms as a text document, and ``P/fitness/<term>`` as
   scalars at the end of the episode; ``P/genome``: the genome text, when given.
 
+Every file opens in a layout (a blueprint, :mod:`ecosystem.runs.blueprints`): with
+``episode_layout`` (the default) the first episode recorded sends the episode layout for its
+prefix; a caller with its own layout passes ``episode_layout=False`` and calls
+:meth:`RerunRecorder.send_blueprint`. ``live_url`` streams the same data to a running viewer
+(``rerun+http://HOST:PORT/proxy``) while the file is written.
+
 Learning (``tol learn``), run recordings (:mod:`ecosystem.runs.run_recording`) and the studies
 use the small general API too: :meth:`RerunRecorder.log_series` (learning curves,
 population statistics per generation), :meth:`RerunRecorder.log_text`.
@@ -25,6 +31,7 @@ population statistics per generation), :meth:`RerunRecorder.log_text`.
 from __future__ import annotations
 
 import json
+import logging
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -32,12 +39,16 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import rerun as rr
+import rerun.blueprint as rrb
 
 from bodies.plan import BodyPlan, Shape
+from ecosystem.runs.blueprints import episode_blueprint
 from ecosystem.sim.kinematics import link_motions as forward_link_motions
 
 if TYPE_CHECKING:
     from ecosystem.sim.outcome import Outcome
+
+log = logging.getLogger(__name__)
 
 APPLICATION_ID = "triangle_of_life"
 SIM_TIME = "sim_time"
@@ -53,7 +64,9 @@ class RerunRecorder:
     """Writes one ``.rrd`` file through a private ``rr.RecordingStream``.
 
     ``prefix`` is where :meth:`record_episode` puts episodes (override per call); ``genome_text``
-    is logged with every episode when given. Use as a context manager or call :meth:`close`.
+    is logged with every episode when given; ``live_url``: also stream to that viewer;
+    ``episode_layout``: send the episode blueprint with the first episode. Use as a context
+    manager or call :meth:`close` (which writes the file's footer).
     """
 
     def __init__(
@@ -64,13 +77,22 @@ class RerunRecorder:
         recording_id: str | None = None,
         prefix: str = "episode",
         genome_text: str | None = None,
+        live_url: str | None = None,
+        episode_layout: bool = True,
     ):
         self.path = Path(path)
         self.prefix = prefix
         self.genome_text = genome_text
+        self.live_url = live_url
         self.stream = rr.RecordingStream(application_id, recording_id=recording_id)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.stream.save(self.path)
+        sinks: list[Any] = [rr.FileSink(self.path)]
+        if live_url is not None:
+            sinks.append(rr.GrpcSink(live_url))
+        self.stream.set_sinks(*sinks)
+        self._layout_pending = episode_layout
+        self.live_failed = False
+        """Whether the live viewer could not be reached when the file was closed."""
         self._closed = False
 
     # ------------------------------------------------------------------ general API
@@ -100,6 +122,10 @@ class RerunRecorder:
     def log_text(self, entity: str, text: str, *, media_type: str = "text/markdown") -> None:
         """A static text document (markdown by default)."""
         self.stream.log(entity, rr.TextDocument(text, media_type=media_type), static=True)
+
+    def send_blueprint(self, blueprint: rrb.Blueprint) -> None:
+        """Make ``blueprint`` the layout the file (and a live viewer) opens in."""
+        self.stream.send_blueprint(blueprint, make_active=True, make_default=True)
 
     # ------------------------------------------------------------------ episodes
 
@@ -131,6 +157,9 @@ class RerunRecorder:
         text = genome_text if genome_text is not None else self.genome_text
         if text is not None:
             self.log_text(f"{prefix}/genome", text, media_type="text/plain")
+        if self._layout_pending:
+            self._layout_pending = False
+            self.send_blueprint(episode_blueprint(prefix, joint_names(outcome)))
 
     def _log_ground(self, prefix: str) -> None:
         self.stream.log(f"{prefix}/world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -173,10 +202,7 @@ class RerunRecorder:
 
     def _log_joints(self, prefix: str, outcome: Outcome, times: np.ndarray) -> None:
         index = [rr.TimeColumn(SIM_TIME, duration=times)]
-        names = outcome.joint_names or tuple(
-            str(i) for i in range(outcome.joint_angles_rad.shape[1])
-        )
-        for column, name in enumerate(names):
+        for column, name in enumerate(joint_names(outcome)):
             entity = f"{prefix}/joints/{entity_part(name)}"
             for series, data in (
                 ("angle_rad", outcome.joint_angles_rad[:, column]),
@@ -208,11 +234,18 @@ class RerunRecorder:
     # ------------------------------------------------------------------ lifetime
 
     def close(self) -> None:
-        """Flush and close the file; safe to call twice."""
+        """Flush, write the file's footer and close; safe to call twice. A live viewer that
+        cannot be reached does not stop the file (it is reported once in the log)."""
         if self._closed:
             return
         self._closed = True
-        self.stream.flush()
+        try:
+            self.stream.flush(timeout_sec=10.0)
+        except RuntimeError as error:  # the gRPC sink; the file sink is flushed before it
+            if self.live_url is None:
+                raise
+            self.live_failed = True
+            log.warning("live viewer at %s: %s", self.live_url, error)
         self.stream.disconnect()
 
     def __enter__(self) -> RerunRecorder:
@@ -225,6 +258,13 @@ class RerunRecorder:
         traceback: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def joint_names(outcome: Outcome) -> tuple[str, ...]:
+    """The outcome's joint names (their column numbers when it has none)."""
+    return tuple(outcome.joint_names) or tuple(
+        str(i) for i in range(outcome.joint_angles_rad.shape[1])
+    )
 
 
 def _rgba8(shapes: Sequence[Shape]) -> np.ndarray:
@@ -299,5 +339,6 @@ __all__ = [
     "RerunRecorder",
     "entity_part",
     "genome_json_text",
+    "joint_names",
     "record_episode",
 ]

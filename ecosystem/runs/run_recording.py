@@ -1,170 +1,236 @@
-"""Run recordings (``RUN/run.rrd``) and replays of stored individuals, through Rerun.
+"""The run recording ``RUN/run.rrd``, grown generation by generation as the run stores them.
 
-Layout of a run recording (one ``.rrd``, written by :func:`write_run_recording` at the end of a
-run, from the database alone):
+Layout (one recording; ids are the store's individual ids):
 
 * ``population/best``, ``population/mean``, ``population/median``, ``population/diversity`` and
   ``population/evaluations`` (cumulative episodes): one scalar per generation on the
-  ``generation`` timeline;
-* ``individuals/fitness``: every individual's fitness as points at its birth generation;
-* ``lineage``: a directed graph, one node per individual (label: id and fitness, placed by
-  generation and slot) and one edge per parent -> child;
-* ``generations/<g>/best/...``: the episode of generation ``g``'s best individual, re-simulated
-  with its learned brain (the simulator is deterministic, so it is the episode that earned the
-  stored fitness), in the layout of :mod:`ecosystem.runs.recorder` (body, trajectory, joints,
-  fitness, genome) and sampled at :data:`ecosystem.sim.recording.RECORDING_SAMPLE_HZ`;
-  ``generations/<g>/best/learning_curve`` is its infancy curve;
+  ``generation`` timeline; ``population/fitness``: every individual's fitness as a point at its
+  birth generation;
+* ``lineage``: a directed graph, one node per individual (label ``#id fitness``) placed at x =
+  its generation (and slot), y = its fitness (up is fitter), and one edge per parent -> child: a
+  node is at once a fitness point and the id of the individual's entity;
+* ``individuals/<id>/...``: the episode of an individual, re-simulated with its learned brain
+  (deterministic: the episode that earned the stored fitness), in the layout of
+  :mod:`ecosystem.runs.replay` (its own ``sim_time`` from 0, its learning curve, a note of its
+  generation, slot and parents). With ``recording.all_episodes`` every individual is there; with
+  ``recording.best_episodes`` each generation's best;
 * ``run/summary``: the config and the table of generations as text.
 
-:func:`replay_individual` re-simulates one stored individual and records it the same way.
+The file opens in :func:`ecosystem.runs.blueprints.run_blueprint`: the newest best episodes as
+tabs, a 3D view of all recorded bodies (a row per generation), the population plots and the
+lineage graph.
+
+**Incremental and kill-safe.** :class:`RunRecording` records a generation when the run stores it
+(:meth:`RunRecording.generation_stored`): a segment file with what the generation adds, merged
+with the recording so far into ``RUN/.run.rrd.next``, renamed over ``RUN/run.rrd``
+(:mod:`ecosystem.runs.rrd_files`). The store's ``meta`` keeps the account: ``recording_state``
+(what ``run.rrd`` holds: generations, the ids whose episodes it has, the tabs of its layout),
+written after the rename, and ``recording_pending`` (the state after the rename), written
+before it. On opening, a pending state whose ``.next`` file is still there is completed (that
+file was whole before the pending state was written); one without it was renamed already. So
+``run.rrd`` verifies after a kill at any moment, holds every generation up to the last one
+recorded, and a resumed run appends the generations after it, none twice. With a live viewer
+each segment is also streamed to it.
 """
 
 from __future__ import annotations
 
+import json
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bodies.plan import BodyPlan
-from ecosystem.experiment.config import EvolveConfig, config_to_toml, parse_config
-from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
-from ecosystem.sim.outcome import Outcome
-from ecosystem.sim.recording import EpisodeRecorder
+from ecosystem.experiment.config import EvolveConfig, config_to_toml
+from ecosystem.experiment.store import RRD_NAME, GenerationRow, IndividualRow, RunStore
+from ecosystem.runs import rrd_files
+from ecosystem.runs.replay import individual_prefix, individual_title, log_individual
 
 if TYPE_CHECKING:
     from ecosystem.runs.recorder import RerunRecorder
 
-NODE_SPACING = 100.0
-"""Graph-view distance between lineage nodes (generations down, slots across)."""
+log = logging.getLogger(__name__)
+
+STATE_KEY = "recording_state"
+PENDING_KEY = "recording_pending"
+TABS = 6
+"""Best episodes shown as tabs in the run's layout (the newest generations')."""
+LINEAGE_DX = 100.0
+"""Graph-view distance between two generations of the lineage graph (slots share it)."""
+LINEAGE_HEIGHT = 400.0
+"""Graph-view height of the lineage graph's fitness range."""
 
 
-def replay_outcome(
-    row: IndividualRow, config: EvolveConfig, recorder: EpisodeRecorder | None = None
-) -> tuple[BodyPlan, Outcome]:
-    """Re-simulate ``row`` with its learned brain: (body plan, episode Outcome).
+@dataclass(frozen=True)
+class RecordingState:
+    """What ``run.rrd`` holds: generations ``0 .. generations-1``, the episodes of ``ids``, and
+    the layout's tabs (id, title, joint names)."""
 
-    With a ``recorder`` the episode is sampled at the recording rate (same physics, same fitness).
-    StoreError if the individual never had a body (its development failed).
-    """
-    from ecosystem.life.evaluation import make_controller
-    from ecosystem.life.individual import EmbodimentError, embody
-    from ecosystem.sim.episode import recording_settings, run_episode
+    generations: int = 0
+    ids: tuple[int, ...] = ()
+    tabs: tuple[tuple[int, str, tuple[str, ...]], ...] = ()
 
-    try:
-        body = embody(row.body_genome, row.learned_brain, config.brain)
-    except EmbodimentError as error:
-        raise StoreError(f"individual {row.id} cannot be replayed: {error}") from None
-    controller = make_controller(body.brain, body.born_parameters())
-    settings = config.episode
-    if recorder is not None:
-        settings = recording_settings(settings)
-    outcome = run_episode(body.plan, controller, settings, recorder=recorder)
-    return body.plan, outcome
+    def to_json(self) -> str:
+        return json.dumps({"generations": self.generations, "ids": list(self.ids),
+                           "tabs": [[i, t, list(j)] for i, t, j in self.tabs]})
+
+    @classmethod
+    def from_json(cls, text: str | None) -> RecordingState:
+        if text is None:
+            return cls()
+        data = json.loads(text)
+        return cls(generations=int(data["generations"]), ids=tuple(data["ids"]),
+                   tabs=tuple((int(i), str(t), tuple(j)) for i, t, j in data["tabs"]))
 
 
-class _PrefixedRecorder:
-    """Hands the simulator's episode to a RerunRecorder under a fixed entity prefix."""
-
-    def __init__(self, recorder: RerunRecorder, prefix: str, genome_text: str) -> None:
-        self.recorder, self.prefix, self.genome_text = recorder, prefix, genome_text
-
-    def record_episode(
-        self, plan: BodyPlan, outcome: Outcome, *, link_motions: np.ndarray | None = None
-    ) -> None:
-        self.recorder.record_episode(plan, outcome, link_motions=link_motions,
-                                     prefix=self.prefix, genome_text=self.genome_text)
-
-
-def _genome_text(row: IndividualRow) -> str:
-    from ecosystem.runs.recorder import genome_json_text
-
-    return (
-        f"individual {row.id} (generation {row.generation}, parents {list(row.parents)})\n\n"
-        f"body genome:\n{genome_json_text(row.body_genome)}\n\n"
-        f"learned brain genome:\n{genome_json_text(row.learned_brain)}\n"
-    )
+def settled_state(store: RunStore, path: Path) -> RecordingState:
+    """The state of ``path`` after completing (or dropping) what a kill interrupted; the files a
+    kill left beside it are removed. A run without an account restarts its recording."""
+    state = RecordingState.from_json(store.meta(STATE_KEY))
+    pending = RecordingState.from_json(store.meta(PENDING_KEY))
+    following = rrd_files.next_path(path)
+    if pending.generations > state.generations:
+        if following.exists():  # whole: the pending state is written after it
+            following.replace(path)
+            rrd_files.fsync_directory(path.parent)
+        state = pending
+        store.set_meta(STATE_KEY, state.to_json())
+    rrd_files.remove_leftovers(path)
+    if state.generations == 0 or not path.exists():
+        path.unlink(missing_ok=True)  # a file without an account (older code): made again
+        state = RecordingState()
+        store.set_meta(STATE_KEY, state.to_json())
+    store.set_meta(PENDING_KEY, state.to_json())
+    return state
 
 
-def replay_individual(store: RunStore, row: IndividualRow, path: str | Path) -> dict[str, Any]:
-    """Re-simulate a stored individual, record it to ``path``; a JSON-able report.
+class RunRecording:
+    """Appends each stored generation to ``RUN/run.rrd`` (module doc); ``live_url``: stream the
+    same to that viewer."""
 
-    The report has ``id``, ``stored_fitness``, ``replayed_fitness``, ``same_fitness`` (exact
-    equality: episodes are deterministic), ``reason``, ``rrd`` and the episode ``summary``.
-    """
-    from ecosystem.runs.recorder import RerunRecorder
+    def __init__(self, store: RunStore, config: EvolveConfig, *, live_url: str | None = None):
+        self.store, self.config, self.live_url = store, config, live_url
+        self.path = store.directory / RRD_NAME
+        self.recording_id = (
+            f"{config.experiment.name}-{config.experiment.seed}-{store.directory.name}"
+        )
+        self.state = settled_state(store, self.path)
 
-    config = parse_config(store.config_toml, source=f"{store.directory}/config")
-    existed = Path(path).exists()
-    try:
-        with RerunRecorder(path, recording_id=f"{store.directory.name}-individual-{row.id}") as rec:
-            recorder = _PrefixedRecorder(rec, "episode", _genome_text(row))
-            _, outcome = replay_outcome(row, config, recorder=recorder)
-            if row.curve:
-                rec.log_series("episode/learning_curve", row.curve, timeline="evaluation",
-                               name="fitness")
-    except BaseException as error:
-        if not existed:  # a refused replay leaves no partial recording behind
-            Path(path).unlink(missing_ok=True)
-        if isinstance(error, StoreError) and str(store.directory) not in str(error):
-            raise StoreError(f"{store.directory}: {error}") from None
-        raise
-    return {
-        "id": row.id,
-        "stored_fitness": row.fitness,
-        "replayed_fitness": float(outcome.fitness),
-        "same_fitness": float(outcome.fitness) == row.fitness,
-        "reason": outcome.reason,
-        "rrd": str(path),
-        "summary": outcome.summary(),
-    }
+    def catch_up(self) -> None:
+        """Record the stored generations that ``run.rrd`` does not hold yet."""
+        for row in self.store.generations():
+            self.generation_stored(row)
+
+    def generation_stored(self, row: GenerationRow) -> None:
+        """Record generation ``row`` (once: generations already held are skipped)."""
+        if row.generation < self.state.generations:
+            return
+        segment = rrd_files.segment_path(self.path)
+        segment.unlink(missing_ok=True)
+        rows = self.store.individuals()
+        state = self._write_segment(segment, row, rows)
+        self._append(segment, state)
+
+    # ------------------------------------------------------------------ the segment
+
+    def _episode_rows(self, generation: GenerationRow, rows: Sequence[IndividualRow]
+                      ) -> list[IndividualRow]:
+        recording = self.config.recording
+        wanted: list[int] = []
+        if recording.all_episodes:
+            wanted += [r.id for r in rows if r.generation == generation.generation]
+        if recording.best_episodes or recording.all_episodes:
+            wanted.append(generation.best_id)
+        by_id = {r.id: r for r in rows}
+        held = set(self.state.ids)
+        return [by_id[i] for i in dict.fromkeys(wanted) if i not in held and i in by_id]
+
+    def _write_segment(self, segment: Path, generation: GenerationRow,
+                       rows: Sequence[IndividualRow]) -> RecordingState:
+        from ecosystem.runs.blueprints import run_blueprint
+        from ecosystem.runs.recorder import RerunRecorder
+
+        born = [r for r in rows if r.generation == generation.generation]
+        recorded: list[int] = []
+        tabs = list(self.state.tabs)
+        with RerunRecorder(segment, recording_id=self.recording_id, live_url=self.live_url,
+                           episode_layout=False) as recorder:
+            if self.state.generations == 0:
+                _log_view_coordinates(recorder)
+            _log_statistics(recorder, generation)
+            _log_fitness_points(recorder, born)
+            _log_lineage(recorder, rows)
+            recorder.log_text("run/summary",
+                              _summary_text(self.config, self.store.generations()))
+            for row in self._episode_rows(generation, rows):
+                joints = log_individual(recorder, row, self.config)
+                recorded.append(row.id)
+                if joints is not None and row.id == generation.best_id:
+                    tabs = [(row.id, f"best of gen {generation.generation}: "
+                             f"{individual_title(row)}", joints), *tabs][:TABS]
+            if tabs != list(self.state.tabs):
+                recorder.send_blueprint(run_blueprint(
+                    [(individual_prefix(i), title, joints) for i, title, joints in tabs]))
+        if self.live_url is not None and recorder.live_failed:
+            self.live_url = None  # reported once; the file goes on without the viewer
+        return replace(self.state, generations=generation.generation + 1,
+                       ids=(*self.state.ids, *recorded), tabs=tuple(tabs))
+
+    def _append(self, segment: Path, state: RecordingState) -> None:
+        following = rrd_files.next_path(self.path)
+        if self.path.exists():
+            rrd_files.merge_files([self.path, segment], following)
+            segment.unlink()
+        else:
+            rrd_files.fsync_file(segment)
+            segment.replace(following)
+        self.store.set_meta(PENDING_KEY, state.to_json())
+        following.replace(self.path)
+        rrd_files.fsync_directory(self.path.parent)
+        self.store.set_meta(STATE_KEY, state.to_json())
+        self.state = state
 
 
-def write_run_recording(store: RunStore, config: EvolveConfig, path: str | Path) -> Path:
-    """Write the run recording of everything stored in ``store`` (layout in the module doc)."""
-    from ecosystem.runs.recorder import RerunRecorder
+def _log_view_coordinates(recorder: RerunRecorder) -> None:
+    import rerun as rr
 
-    path = Path(path)
-    generations = store.generations()
-    rows = {row.id: row for row in store.individuals()}
-    recording_id = f"{config.experiment.name}-{config.experiment.seed}-{store.directory.name}"
-    partial = path.with_name(f".{path.name}.partial")  # a kill never leaves half a recording
-    with RerunRecorder(partial, recording_id=recording_id) as recorder:
-        _log_statistics(recorder, generations)
-        _log_individuals(recorder, list(rows.values()))
-        _log_lineage(recorder, list(rows.values()))
-        recorder.log_text("run/summary", _summary_text(config, generations))
-        if config.recording.best_episodes:
-            for generation in generations:
-                _log_best_episode(recorder, config, generation, rows[generation.best_id])
-    partial.replace(path)
-    return path
+    recorder.stream.log("individuals", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
 
-def _log_statistics(recorder: RerunRecorder, generations: list[GenerationRow]) -> None:
-    if not generations:
-        return
-    steps = np.array([g.generation for g in generations], dtype=np.int64)
+def _log_statistics(recorder: RerunRecorder, generation: GenerationRow) -> None:
+    steps = np.array([generation.generation], dtype=np.int64)
     for name in ("best", "mean", "median", "diversity", "evaluations"):
-        values = [float(getattr(g, name)) for g in generations]
-        recorder.log_series(f"population/{name}", values, timeline="generation", steps=steps,
-                            name=name)
+        recorder.log_series(f"population/{name}", [float(getattr(generation, name))],
+                            timeline="generation", steps=steps, name=name)
 
 
-def _log_individuals(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
+def _log_fitness_points(recorder: RerunRecorder, rows: Sequence[IndividualRow]) -> None:
     import rerun as rr
 
     if not rows:
         return
     recorder.stream.send_columns(
-        "individuals/fitness",
+        "population/fitness",
         indexes=[rr.TimeColumn("generation", sequence=np.array([r.generation for r in rows]))],
         columns=rr.Scalars.columns(scalars=np.array([r.fitness for r in rows], dtype=float)),
     )
-    recorder.stream.log("individuals/fitness", rr.SeriesPoints(names="individual"), static=True)
+    recorder.stream.log("population/fitness", rr.SeriesPoints(names="individuals"), static=True)
 
 
-def _log_lineage(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
+def lineage_positions(rows: Sequence[IndividualRow]) -> list[tuple[float, float]]:
+    """Graph positions: x by generation (slots spread inside it), y up with fitness."""
+    fitness = np.array([r.fitness for r in rows], dtype=float)
+    low, high = (float(fitness.min()), float(fitness.max())) if len(rows) else (0.0, 1.0)
+    scale = LINEAGE_HEIGHT / (high - low) if high > low else 0.0
+    slots = max((r.slot for r in rows), default=0) + 1
+    return [((r.generation + 0.8 * r.slot / slots) * LINEAGE_DX, -(r.fitness - low) * scale)
+            for r in rows]
+
+
+def _log_lineage(recorder: RerunRecorder, rows: Sequence[IndividualRow]) -> None:
     import rerun as rr
 
     if not rows:
@@ -173,8 +239,8 @@ def _log_lineage(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
         "lineage",
         rr.GraphNodes(
             node_ids=[str(r.id) for r in rows],
-            labels=[f"{r.id}: {r.fitness:.2f}" for r in rows],
-            positions=[(r.slot * NODE_SPACING, r.generation * NODE_SPACING) for r in rows],
+            labels=[f"#{r.id} {r.fitness:.2f}" for r in rows],
+            positions=lineage_positions(rows),
         ),
         rr.GraphEdges(
             edges=[(str(p), str(r.id)) for r in rows for p in dict.fromkeys(r.parents)],
@@ -182,20 +248,6 @@ def _log_lineage(recorder: RerunRecorder, rows: list[IndividualRow]) -> None:
         ),
         static=True,
     )
-
-
-def _log_best_episode(
-    recorder: RerunRecorder, config: EvolveConfig, generation: GenerationRow, row: IndividualRow
-) -> None:
-    prefix = f"generations/{generation.generation}/best"
-    try:
-        replay_outcome(row, config, recorder=_PrefixedRecorder(recorder, prefix, _genome_text(row)))
-    except StoreError as error:
-        recorder.log_text(prefix, f"not replayable: {error}")
-        return
-    if row.curve:
-        recorder.log_series(f"{prefix}/learning_curve", row.curve, timeline="evaluation",
-                            name=f"individual {row.id}")
 
 
 def _summary_text(config: EvolveConfig, generations: list[GenerationRow]) -> str:
@@ -210,4 +262,4 @@ def _summary_text(config: EvolveConfig, generations: list[GenerationRow]) -> str
                       *lines])
 
 
-__all__ = ["replay_individual", "replay_outcome", "write_run_recording"]
+__all__ = ["RecordingState", "RunRecording", "lineage_positions", "settled_state"]

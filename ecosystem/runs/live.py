@@ -1,0 +1,107 @@
+"""A live Rerun viewer for a run: one the user started (``--connect URL``) or one the run serves
+itself (``--serve``: a gRPC server in the run's process, and a web viewer page that opens it).
+
+Recordings reach the viewer through a gRPC sink on the viewer's URL
+(``rerun+http://HOST:PORT/proxy``); a served viewer keeps what it was sent (up to
+``server_memory_limit``), so a viewer opened late still sees the run from its start.
+"""
+
+from __future__ import annotations
+
+import socket
+from dataclasses import dataclass
+from urllib.parse import urlparse
+
+import rerun as rr
+
+from ecosystem.runs.recorder import APPLICATION_ID
+from genome.errors import TolError
+
+DEFAULT_URL = "rerun+http://127.0.0.1:9876/proxy"
+"""Where ``rerun`` (a native viewer) listens by default."""
+DEFAULT_GRPC_PORT = 9876
+DEFAULT_WEB_PORT = 9090
+CONNECT_TIMEOUT_S = 2.0
+
+
+class LiveViewerError(TolError):
+    """No viewer answers at the URL given, or the server cannot start."""
+
+
+def viewer_address(url: str) -> tuple[str, int]:
+    """(host, port) of a viewer URL; LiveViewerError if it is not ``rerun+http://HOST:PORT/...``."""
+    parsed = urlparse(url)
+    if parsed.scheme not in ("rerun+http", "rerun+https", "rerun") or not parsed.hostname:
+        raise LiveViewerError(f"--connect {url}: not a Rerun viewer URL "
+                              f"(like {DEFAULT_URL})")
+    try:
+        port = parsed.port
+    except ValueError:
+        port = None
+    if port is None:
+        raise LiveViewerError(f"--connect {url}: the URL names no port (like {DEFAULT_URL})")
+    return parsed.hostname, port
+
+
+def check_viewer_answers(url: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """LiveViewerError unless something accepts connections at the viewer URL's address."""
+    host, port = viewer_address(url)
+    try:
+        with socket.create_connection((host, port), timeout=timeout_s):
+            pass
+    except OSError as error:
+        raise LiveViewerError(
+            f"--connect {url}: no Rerun viewer answers there ({error}); start one with "
+            "`rerun` (or `rerun --serve-web`) or use --serve"
+        ) from None
+
+
+@dataclass
+class LiveViewer:
+    """The viewer a run streams to: ``url`` for gRPC sinks, ``web_url`` to open in a browser
+    (served viewers only). Close it at the end of the run (a served viewer stops then)."""
+
+    url: str
+    web_url: str | None = None
+    _server: rr.RecordingStream | None = None
+
+    @classmethod
+    def connect(cls, url: str) -> LiveViewer:
+        """A viewer that already runs at ``url`` (checked to answer)."""
+        check_viewer_answers(url)
+        return cls(url=url)
+
+    @classmethod
+    def serve(cls, grpc_port: int = DEFAULT_GRPC_PORT, web_port: int | None = DEFAULT_WEB_PORT
+              ) -> LiveViewer:
+        """Serve a viewer from this process: gRPC on ``grpc_port`` and (unless ``web_port`` is
+        None) the web viewer on ``web_port``, both on all interfaces of this machine."""
+        server = rr.RecordingStream(APPLICATION_ID, recording_id="live-server")
+        try:
+            url = server.serve_grpc(grpc_port=grpc_port)
+            web_url = None
+            if web_port is not None:
+                rr.serve_web_viewer(web_port=web_port, open_browser=False, connect_to=url)
+                web_url = f"http://127.0.0.1:{web_port}/?url={url}"
+        except (RuntimeError, OSError) as error:
+            server.disconnect()
+            raise LiveViewerError(
+                f"--serve: cannot serve a viewer on port {grpc_port} / {web_port}: {error}"
+            ) from None
+        return cls(url=url, web_url=web_url, _server=server)
+
+    def close(self) -> None:
+        if self._server is not None:
+            self._server.disconnect()
+            self._server = None
+
+
+__all__ = [
+    "DEFAULT_GRPC_PORT",
+    "DEFAULT_URL",
+    "DEFAULT_WEB_PORT",
+    "LiveViewer",
+    "LiveViewerError",
+    "check_viewer_answers",
+    "viewer_address",
+]
