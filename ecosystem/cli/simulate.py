@@ -1,7 +1,8 @@
 """``tol simulate``: one body, one brain, one episode.
 
     tol simulate BODY --brain cpg|hopf|sine|spline|cppn-cpg|cppn-spline|hyperneat
-                 --seconds T --seed S [--params FILE] [--rrd OUT.rrd] [--json]
+                 --seconds T --seed S [--params FILE] [--rrd OUT.rrd]
+                 [--mp4 OUT.mp4 [--fps F] [--size WxH]] [--json]
 
 BODY is a reference body name (``tol bodies``), a body genome JSON file, or ``-`` (stdin).
 Without ``--params`` the brain is born with a random genome (:meth:`brains.base.Brain.random_genome`
@@ -16,7 +17,9 @@ line. ``--seconds`` is in (0, 3600]; ``--rrd`` is checked writable before the ep
 The output (``--json``: one object on stdout) has body, brain, seed, seconds, displacement_m,
 speed_cm_s, fitness, reason, terms and wall_s (the episode's wall-clock time, s). The same
 command gives the same numbers every time, wall_s aside. ``--rrd OUT`` also writes a Rerun
-recording of the episode (sampled at 30 Hz) with the genome as text.
+recording of the episode (sampled at 30 Hz) with the genome as text, opening in the episode
+layout. ``--mp4 OUT`` renders the episode off-screen (PyBullet's TinyRenderer, no display) to an
+MP4 video, ``--fps`` frames per second of ``--size`` pixels, the camera following the body.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import episode_seconds, seed
+from ecosystem.cli.arguments import episode_seconds, frame_rate, frame_size, seed
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.parameters import check_within_bounds, read_json, read_parameter_vector
@@ -56,6 +59,12 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         help="JSON list of brain parameters, or a CPPN genome JSON for cppn brains",
     )
     parser.add_argument("--rrd", type=Path, default=None, help="write a Rerun recording here")
+    parser.add_argument("--mp4", type=Path, default=None, metavar="OUT",
+                        help="render the episode off-screen to this MP4 video")
+    parser.add_argument("--fps", type=frame_rate, default=30,
+                        help="video frames per second (--mp4; 30)")
+    parser.add_argument("--size", type=frame_size, default=(640, 480), metavar="WxH",
+                        help="video frame size in pixels (--mp4; 640x480)")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
 
@@ -66,14 +75,22 @@ def run(args: argparse.Namespace) -> int:
 
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
+    if args.mp4 is not None:
+        writable_output(args.mp4, "--mp4")
     plan = resolve_body(args.body)
     brain = make_brain(args.brain, plan)
     controller, brain_genome = make_controller(brain, args.params, np.random.default_rng(args.seed))
     try:
         outcome = _simulate(args, plan, controller, brain_genome)
+        frames = None
+        if args.mp4 is not None:  # the same episode again, with a fresh controller
+            fresh, _ = make_controller(brain, args.params, np.random.default_rng(args.seed))
+            frames = _film(args, plan, fresh)
     except SimError as error:
         raise UserError(f"{args.body}: {error}") from None
     report = simulation_report(args, outcome)
+    if frames is not None:
+        report.update({"mp4": str(args.mp4), "frames": frames})
     if args.json:
         print(json.dumps(report))
     else:
@@ -99,6 +116,17 @@ def _simulate(args: argparse.Namespace, plan: Any, controller: Any, brain_genome
         raise UserError(f"--rrd {args.rrd}: cannot write it: {error}") from None
     with recorder:
         return run_episode(plan, controller, recording_settings(settings), recorder=recorder)
+
+
+def _film(args: argparse.Namespace, plan: Any, controller: Any) -> int:
+    """Render the episode to ``--mp4``; the number of frames."""
+    from ecosystem.runs.video import FilmRecorder, film_settings
+    from ecosystem.sim.episode import EpisodeSettings, run_episode
+
+    film = FilmRecorder(fps=args.fps, size=args.size)
+    run_episode(plan, controller, film_settings(EpisodeSettings(seconds=args.seconds)),
+                recorder=film)
+    return film.write(args.mp4)
 
 
 def make_controller(
@@ -185,6 +213,8 @@ def print_report(report: dict[str, Any]) -> None:
     ]
     if "rrd" in report:
         lines.append(f"recording {report['rrd']}")
+    if "mp4" in report:
+        lines.append(f"video {report['mp4']} ({report['frames']} frames)")
     sys.stdout.write("\n".join(lines) + "\n")
 
 

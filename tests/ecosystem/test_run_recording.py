@@ -1,0 +1,336 @@
+"""The run recording grows as generations are stored: valid after a kill at any moment, resumed
+without duplicates, every individual under ``individuals/<id>``, streamed to a live viewer,
+replays of a generation in one file, MP4 videos of an episode."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import sqlite3
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import imageio.v2 as imageio
+import pytest
+from rerun.chunk import RrdReader
+
+from ecosystem.cli.main import main
+from ecosystem.experiment.config import EvolveConfig, config_to_toml
+from ecosystem.experiment.store import RunStore
+from ecosystem.runs import rrd_files
+from ecosystem.runs.run_recording import (
+    PENDING_KEY,
+    STATE_KEY,
+    RecordingState,
+    settled_state,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+
+TINY = """
+[experiment]
+name = "tiny"
+seed = 5
+[population]
+mu = 2
+offspring = 2
+generations = 2
+[body]
+max_modules = 5
+[infancy]
+evaluations = 2
+[episode]
+seconds = 0.4
+settle_s = 0.1
+[execution]
+workers = 1
+"""
+"""Six individuals in generations 0, 1, 2; episodes of 0.4 s (13 samples at 30 Hz)."""
+
+
+def rows_per_entity(path: Path) -> Counter[str]:
+    """Rows on a timeline per entity (static rows, such as plot names, left out), and 1 for an
+    entity with static data only."""
+    rows: Counter[str] = Counter()
+    static: set[str] = set()
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.is_static:
+            static.add(str(chunk.entity_path))
+        else:
+            rows[str(chunk.entity_path)] += chunk.num_rows
+    for entity in static - set(rows):
+        rows[entity] = 1
+    return rows
+
+
+def view_origins(path: Path) -> set[tuple[str, str]]:
+    """(view class, origin) of every view in the file's blueprints."""
+    reader = RrdReader(path)
+    found: set[tuple[str, str]] = set()
+    for store in reader.blueprints():
+        for chunk in reader.stream(store=store).to_chunks():
+            batch = chunk.to_record_batch()
+            names = batch.schema.names
+            if "ViewBlueprint:space_origin" not in names:
+                continue
+            kinds = batch.column("ViewBlueprint:class_identifier").to_pylist()
+            origins = batch.column("ViewBlueprint:space_origin").to_pylist()
+            found |= {(k[0], o[0]) for k, o in zip(kinds, origins, strict=True) if k and o}
+    return found
+
+
+def assert_verifies(path: Path) -> None:
+    problem = rrd_files.verify(path)
+    assert problem is None, problem
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def tiny_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("config") / "tiny.toml"
+    path.write_text(TINY)
+    return path
+
+
+@pytest.fixture(scope="module")
+def finished_run(tiny_config: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    run_dir = tmp_path_factory.mktemp("runs") / "tiny"
+    assert main(["evolve", str(tiny_config), "--run", str(run_dir)]) == 0
+    return run_dir
+
+
+def _generations_stored(db: Path) -> int:
+    if not db.exists():
+        return 0
+    try:
+        connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=1.0)
+        try:
+            return int(connection.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
+        finally:
+            connection.close()
+    except sqlite3.OperationalError:
+        return 0
+
+
+def assert_whole_run_recording(path: Path) -> None:
+    """Every generation once, every individual's episode once (13 samples), a layout."""
+    assert_verifies(path)
+    rows = rows_per_entity(path)
+    assert rows["/population/best"] == 3
+    assert rows["/population/fitness"] == 6
+    for individual in range(1, 7):
+        assert rows[f"/individuals/{individual}/world/body/base"] in (0, 13), individual
+        assert rows[f"/individuals/{individual}/about"] == 1
+    assert sum(rows[f"/individuals/{i}/world/body/base"] for i in range(1, 7)) >= 13 * 4
+    origins = view_origins(path)
+    best = {o for kind, o in origins if kind == "3D" and o.endswith("/world")}
+    assert best and best <= {f"individuals/{i}/world" for i in range(1, 7)}
+    assert {("3D", "individuals"), ("Graph", "lineage"), ("TimeSeries", "population")} <= origins
+
+
+def test_finished_run_holds_every_generation_and_individual_once(finished_run: Path) -> None:
+    assert_whole_run_recording(finished_run / "run.rrd")
+    leftovers = [p.name for p in finished_run.iterdir() if p.name.startswith(".run.rrd")]
+    assert leftovers == []
+
+
+def test_killed_run_keeps_a_valid_recording_and_resume_appends_once(
+    tiny_config: Path, tmp_path: Path
+) -> None:
+    run_dir = tmp_path / "killed"
+    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(tiny_config),
+               "--run", str(run_dir)]
+    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 120
+    try:  # killed as soon as generation 1 is stored: while it is being recorded, or just after
+        while _generations_stored(run_dir / "run.sqlite") < 2 and time.monotonic() < deadline:
+            assert process.poll() is None, "the run ended before it could be killed"
+            time.sleep(0.01)
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    assert (run_dir / "run.rrd").exists()  # generation 0 was recorded before generation 1 began
+    assert_verifies(run_dir / "run.rrd")
+    assert 1 <= rows_per_entity(run_dir / "run.rrd")["/population/best"] <= 2
+    assert main(["evolve", "--run", str(run_dir), "--resume"]) == 0
+    assert_whole_run_recording(run_dir / "run.rrd")
+
+
+def _store(tmp_path: Path) -> RunStore:
+    return RunStore.create(tmp_path / "run", config_toml=config_to_toml(EvolveConfig()))
+
+
+def test_an_interrupted_rename_is_completed(tmp_path: Path) -> None:
+    with _store(tmp_path) as store:
+        path = store.directory / "run.rrd"
+        path.write_bytes(b"old")
+        rrd_files.next_path(path).write_bytes(b"new")
+        store.set_meta(STATE_KEY, RecordingState(generations=1, ids=(1,)).to_json())
+        store.set_meta(PENDING_KEY, RecordingState(generations=2, ids=(1, 3)).to_json())
+        state = settled_state(store, path)
+        assert (state.generations, state.ids) == (2, (1, 3))
+        assert path.read_bytes() == b"new" and not rrd_files.next_path(path).exists()
+        assert RecordingState.from_json(store.meta(STATE_KEY)) == state
+
+
+def test_a_finished_rename_is_accounted_and_leftovers_go(tmp_path: Path) -> None:
+    with _store(tmp_path) as store:
+        path = store.directory / "run.rrd"
+        path.write_bytes(b"new")
+        rrd_files.segment_path(path).write_bytes(b"half a segment")
+        store.set_meta(STATE_KEY, RecordingState(generations=1).to_json())
+        store.set_meta(PENDING_KEY, RecordingState(generations=2).to_json())
+        assert settled_state(store, path).generations == 2
+        assert path.read_bytes() == b"new" and not rrd_files.segment_path(path).exists()
+
+
+def test_a_merge_cut_short_is_dropped(tmp_path: Path) -> None:
+    with _store(tmp_path) as store:
+        path = store.directory / "run.rrd"
+        path.write_bytes(b"old")
+        rrd_files.next_path(path).write_bytes(b"half a merge")  # before the pending state
+        store.set_meta(STATE_KEY, RecordingState(generations=1).to_json())
+        store.set_meta(PENDING_KEY, RecordingState(generations=1).to_json())
+        assert settled_state(store, path).generations == 1
+        assert path.read_bytes() == b"old" and not rrd_files.next_path(path).exists()
+
+
+def test_a_recording_without_an_account_is_made_again(tmp_path: Path) -> None:
+    with _store(tmp_path) as store:
+        path = store.directory / "run.rrd"
+        path.write_bytes(b"written at the end by older code")
+        assert settled_state(store, path) == RecordingState()
+        assert not path.exists()
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")
+def test_connect_streams_the_run_to_a_viewer(tiny_config: Path, tmp_path: Path) -> None:
+    port = free_port()
+    received = tmp_path / "received.rrd"
+    viewer = subprocess.Popen(
+        [sys.executable, "-m", "rerun", "--port", str(port), "--save", str(received)],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            try:
+                socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+                break
+            except OSError:
+                time.sleep(0.1)
+        url = f"rerun+http://127.0.0.1:{port}/proxy"
+        assert main(["evolve", str(tiny_config), "--run", str(tmp_path / "run"),
+                     "--connect", url]) == 0
+    finally:
+        viewer.send_signal(signal.SIGINT)
+        viewer.wait(timeout=30)
+    rows = rows_per_entity(received)
+    assert rows["/population/best"] == 3
+    assert rows["/lineage"] >= 1
+
+
+def test_connect_to_no_viewer_is_one_line_and_exit_2(
+    tiny_config: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    url = f"rerun+http://127.0.0.1:{free_port()}/proxy"
+    for argv, fragment in (
+        (["--connect", url], "no Rerun viewer answers there"),
+        (["--connect", "http://nowhere"], "not a Rerun viewer URL"),
+        (["--connect", url, "--serve"], "exclude each other"),
+        (["--serve", "--set", "recording.rrd=false"], "recording.rrd = false"),
+    ):
+        assert main(["evolve", str(tiny_config), "--run", str(tmp_path / "new"), *argv]) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and err.count("\n") == 1 and "Traceback" not in err
+        assert not (tmp_path / "new").exists()
+
+
+def test_served_viewer_answers_over_http() -> None:
+    import urllib.request
+
+    from ecosystem.runs.live import LiveViewer
+
+    web_port = free_port()
+    viewer = LiveViewer.serve(grpc_port=free_port(), web_port=web_port)
+    try:
+        with urllib.request.urlopen(f"http://127.0.0.1:{web_port}/", timeout=10) as answer:
+            assert answer.status == 200
+            assert b"<html" in answer.read(2000).lower()
+        assert viewer.web_url is not None and viewer.url in viewer.web_url
+    finally:
+        viewer.close()
+
+
+def test_replay_of_a_generation_and_of_all_in_one_file(finished_run: Path, tmp_path: Path,
+                                                      capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["replay", str(finished_run), "--generation", "1", "--rrd",
+                 str(tmp_path / "g1.rrd")]) == 0
+    assert "individuals (ids 3..4)" in capsys.readouterr().out
+    rows = rows_per_entity(tmp_path / "g1.rrd")
+    assert_verifies(tmp_path / "g1.rrd")
+    assert {e.split("/")[2] for e in rows if e.startswith("/individuals/")} == {"3", "4"}
+    assert main(["replay", str(finished_run), "--all", "--json"]) == 0
+    assert (finished_run / "all.rrd").exists()
+    (finished_run / "all.rrd").unlink()
+    assert main(["replay", str(finished_run), "--generation", "9"]) == 2
+    assert "no individuals of generation 9" in capsys.readouterr().err
+
+
+def test_replay_mp4_has_the_frames_and_size_asked_for(finished_run: Path, tmp_path: Path) -> None:
+    video = tmp_path / "best.mp4"
+    assert main(["replay", str(finished_run), "--individual", "3", "--rrd",
+                 str(tmp_path / "3.rrd"), "--mp4", str(video), "--fps", "10",
+                 "--size", "96x64"]) == 0
+    reader = imageio.get_reader(video)
+    try:
+        assert reader.count_frames() == 5  # 0.4 s at 10 fps, both ends
+        assert reader.get_meta_data()["size"] == (96, 64)
+        frame = reader.get_data(0)
+    finally:
+        reader.close()
+    assert frame.shape == (64, 96, 3) and frame.std() > 5  # a picture, not a blank
+
+
+def test_simulate_mp4_and_the_episode_layout(tmp_path: Path) -> None:
+    video, rrd = tmp_path / "gecko.mp4", tmp_path / "gecko.rrd"
+    assert main(["simulate", "gecko", "--seconds", "1", "--mp4", str(video), "--fps", "12",
+                 "--size", "64x48", "--rrd", str(rrd)]) == 0
+    origins = view_origins(rrd)
+    assert {("3D", "episode/world"), ("TextDocument", "episode/fitness")} <= origins
+    joints = {o for kind, o in origins if kind == "TimeSeries" and o.startswith("episode/joints/")}
+    assert len(joints) == 6  # a plot of angle and target per joint of the gecko
+    reader = imageio.get_reader(video)
+    try:
+        assert reader.count_frames() == 13
+        assert reader.get_meta_data()["size"] == (64, 48)
+    finally:
+        reader.close()
+
+
+def test_bad_video_options_are_one_line_and_exit_2(
+    finished_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    before = sorted(p.name for p in finished_run.iterdir())
+    for argv, fragment in (
+        (["replay", str(finished_run), "--generation", "1", "--mp4", str(tmp_path / "x.mp4")],
+         "--mp4 films one individual"),
+        (["replay", str(finished_run), "--individual", "3", "--mp4", str(tmp_path / "x.mp4"),
+          "--size", "33x20"], "must be even"),
+        (["replay", str(finished_run), "--individual", "3", "--mp4", str(tmp_path),
+          "--fps", "10"], "it is a directory"),
+        (["simulate", "gecko", "--mp4", str(tmp_path / "x.mp4"), "--fps", "0"], "[1, 240]"),
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert fragment in err and err.count("\n") == 1, err
+    assert sorted(p.name for p in finished_run.iterdir()) == before
