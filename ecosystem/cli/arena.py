@@ -1,16 +1,18 @@
 """``tol arena``: a population living in one arena (paper 001), central or autonomous.
 
     tol arena [CONFIG] [--run DIR] [--resume] [--seed S] [--set KEY=VALUE ...]
-              [--live URL] [--no-rrd] [--json]
+              [--connect [URL] | --serve [--grpc-port P] [--web-port P]] [--no-rrd] [--json]
 
 Without CONFIG it runs the built-in defaults of :mod:`ecosystem.experiment.arena_config`
 (central selection with the paper's 15-s insertion, 4-tournament, 2-m circle and 100 births; 12
 robots at the start, at most 50; ``experiments/arena_central.toml`` caps the arena at 20). The
 run directory defaults to ``runs/<experiment name>-<seed>`` (``runs/arena-1``). ``--resume``
 continues a run that was interrupted (even by kill -9) from its last checkpoint, with the config
-stored in it. ``--live URL`` streams the recording to a running Rerun viewer (``rerun
---serve-grpc`` prints its URL) while it is also written to ``RUN/arena.rrd``. A progress bar
-(simulated time, population, births) goes to stderr.
+stored in it. ``--connect [URL]`` streams the recording to a running Rerun viewer (``rerun``
+listens at the default URL; ``rerun --serve-grpc`` prints its URL), ``--serve`` serves a viewer
+from the run and prints the address to open, the same options as ``tol evolve``
+(:mod:`ecosystem.cli.live`); the recording is also written to ``RUN/arena.rrd`` unless
+``--no-rrd``. A progress bar (simulated time, population, births) goes to stderr.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Any
 
 from ecosystem.cli.arguments import seed
 from ecosystem.cli.errors import UserError
+from ecosystem.cli.live import add_live_arguments, check_live_arguments, live_viewer
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.experiment.arena_config import ArenaConfig
 
@@ -35,9 +38,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=seed, default=None, help="override experiment.seed")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override any config key, e.g. central.births=20 (repeatable)")
-    parser.add_argument("--live", default=None, metavar="URL",
-                        help="also stream the recording to this Rerun viewer "
-                        "(e.g. rerun+http://127.0.0.1:9876/proxy)")
+    add_live_arguments(parser, "the recording")
+    parser.add_argument("--live", dest="connect", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--no-rrd", action="store_true", help="do not write RUN/arena.rrd")
     parser.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
 
@@ -75,8 +77,10 @@ def run(args: argparse.Namespace) -> int:
 
     config = requested_config(args)
     run_dir = args.run or Path("runs") / f"{config.experiment.name}-{config.experiment.seed}"
-    with _ArenaProgress() as progress:
-        summary = run_arena(config, run_dir, resume=args.resume, live_url=args.live,
+    check_live_arguments(args)
+    with live_viewer(args) as live, _ArenaProgress() as progress:
+        summary = run_arena(config, run_dir, resume=args.resume,
+                            live_url=None if live is None else live.url,
                             progress=progress.census)
     if args.json:
         print(json.dumps({k: str(v) if isinstance(v, Path) else v

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -30,8 +31,9 @@ def add_live_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
                         help=f"port of the served web viewer (--serve; {DEFAULT_WEB_PORT})")
 
 
-def check_live_arguments(args: argparse.Namespace, recording_on: bool) -> None:
-    """UserError for options that contradict each other (before anything starts)."""
+def check_live_arguments(args: argparse.Namespace, recording_on: bool = True) -> None:
+    """UserError for options that contradict each other (before anything starts);
+    ``recording_on``: whether the run records at all (a live view needs it)."""
     if args.connect is not None and args.serve:
         raise UserError("--connect and --serve exclude each other: give one")
     if (args.connect is not None or args.serve) and not recording_on:
@@ -42,7 +44,7 @@ def check_live_arguments(args: argparse.Namespace, recording_on: bool) -> None:
 @contextmanager
 def live_viewer(args: argparse.Namespace) -> Iterator[LiveViewer | None]:
     """The viewer the options ask for (None without them), checked to answer; the address to
-    open is printed for ``--serve``. A served viewer stops when the block ends."""
+    open is printed on stderr for ``--serve``. A served viewer stops when the block ends."""
     if args.connect is not None:
         yield LiveViewer.connect(args.connect)
         return
@@ -51,8 +53,8 @@ def live_viewer(args: argparse.Namespace) -> Iterator[LiveViewer | None]:
         return
     viewer = LiveViewer.serve(args.grpc_port, args.web_port)
     try:
-        print(f"live viewer: open {viewer.web_url}", flush=True)
-        print(f"  or run: rerun --connect {viewer.url}", flush=True)
+        print(f"live viewer: open {viewer.web_url}", file=sys.stderr, flush=True)
+        print(f"  or run: rerun --connect {viewer.url}", file=sys.stderr, flush=True)
         yield viewer
     finally:
         viewer.close()

@@ -33,6 +33,7 @@ from ecosystem.studies.locokit.robot import (
     learn_online,
     spsa_for,
 )
+from tests.ecosystem.rrd_reading import view_origins
 
 PLAN = quadruped_plan()
 
@@ -101,6 +102,9 @@ def test_online_learning_is_deterministic_and_records_the_life(tmp_path) -> None
         assert np.all(np.diff(outcome.times_s) > 0)
         assert motions.shape == (len(outcome.times_s), len(PLAN.links), 7)
         assert path.stat().st_size > 10_000
+        origins = view_origins(path)
+        assert {("3D", "life/world"), ("TimeSeries", "learning/reward_cm_s"),
+                ("TimeSeries", "learning/phase")} <= origins
     assert lives[0] == lives[1]
     assert not np.allclose(lives[0].final_theta, 0.0)  # SPSA moved the phase shifts
 

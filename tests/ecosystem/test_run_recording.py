@@ -11,12 +11,10 @@ import sqlite3
 import subprocess
 import sys
 import time
-from collections import Counter
 from pathlib import Path
 
 import imageio.v2 as imageio
 import pytest
-from rerun.chunk import RrdReader
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.config import EvolveConfig, config_to_toml
@@ -28,6 +26,7 @@ from ecosystem.runs.run_recording import (
     RecordingState,
     settled_state,
 )
+from tests.ecosystem.rrd_reading import rows_per_entity, view_origins
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -50,37 +49,6 @@ settle_s = 0.1
 workers = 1
 """
 """Six individuals in generations 0, 1, 2; episodes of 0.4 s (13 samples at 30 Hz)."""
-
-
-def rows_per_entity(path: Path) -> Counter[str]:
-    """Rows on a timeline per entity (static rows, such as plot names, left out), and 1 for an
-    entity with static data only."""
-    rows: Counter[str] = Counter()
-    static: set[str] = set()
-    for chunk in RrdReader(path).stream().to_chunks():
-        if chunk.is_static:
-            static.add(str(chunk.entity_path))
-        else:
-            rows[str(chunk.entity_path)] += chunk.num_rows
-    for entity in static - set(rows):
-        rows[entity] = 1
-    return rows
-
-
-def view_origins(path: Path) -> set[tuple[str, str]]:
-    """(view class, origin) of every view in the file's blueprints."""
-    reader = RrdReader(path)
-    found: set[tuple[str, str]] = set()
-    for store in reader.blueprints():
-        for chunk in reader.stream(store=store).to_chunks():
-            batch = chunk.to_record_batch()
-            names = batch.schema.names
-            if "ViewBlueprint:space_origin" not in names:
-                continue
-            kinds = batch.column("ViewBlueprint:class_identifier").to_pylist()
-            origins = batch.column("ViewBlueprint:space_origin").to_pylist()
-            found |= {(k[0], o[0]) for k, o in zip(kinds, origins, strict=True) if k and o}
-    return found
 
 
 def assert_verifies(path: Path) -> None:

@@ -61,13 +61,15 @@ class LifeRecording:
 
     def write(self, path: str, robot: OnlineRobot, *, description: str = "") -> None:
         """Write the life (body motion, joints), the reward per window and the phase shifts."""
-        from ecosystem.runs.recorder import RerunRecorder
+        from ecosystem.runs.blueprints import life_blueprint
+        from ecosystem.runs.recorder import RerunRecorder, joint_names
 
         if self._plan is None:
             raise ValueError("nothing was recorded")
         outcome, motions = self.combined()
-        with RerunRecorder(path, prefix="life") as recorder:
+        with RerunRecorder(path, prefix="life", episode_layout=False) as recorder:
             recorder.record_episode(self._plan, outcome, link_motions=motions)
+            recorder.send_blueprint(life_blueprint("life", joint_names(outcome)))
             window_s = robot.settings.window_s
             ends = window_s * np.arange(1, len(robot.windows) + 1)
             recorder.log_series("learning/reward_cm_s",
