@@ -10,6 +10,7 @@ recording so far (``rerun rrd merge``, which also compacts the chunks) into the 
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -25,7 +26,14 @@ class RecordingFileError(TolError):
 
 
 def rerun_command(*args: str) -> list[str]:
-    """The rerun command line of the installed rerun-sdk (``python -m rerun``)."""
+    """The rerun command line of the installed rerun-sdk: its bundled binary (``python -m rerun``
+    would first import the SDK, seconds on a loaded machine, for a merge that takes a fraction of
+    one)."""
+    spec = importlib.util.find_spec("rerun_cli")
+    if spec is not None and spec.origin is not None:
+        binary = Path(spec.origin).parent / "rerun"
+        if binary.is_file():
+            return [str(binary), *args]
     return [sys.executable, "-m", "rerun", *args]
 
 

@@ -5,9 +5,11 @@ The frames are drawn from what an :class:`ecosystem.sim.recording.EpisodeRecorde
 the plan and every link's rigid motion per sample. A separate DIRECT client holds one visual-only
 body per link (its shapes at the development pose, the body's origin at the world origin), so
 moving that body by the link's motion ``(t, q)`` draws the link where it was, passive joints and
-loops included; no physics runs. The ground is PyBullet's checkered ``plane.urdf`` (motion shows
-against it). The camera follows the base: it looks at the base link's centre from
-``distance_m`` away, at ``yaw_deg`` and ``pitch_deg``.
+loops included; no physics runs. The ground is a checkerboard of :data:`TILE_M` tiles around the
+origin (motion shows against it; tiles drawn side by side cost the renderer less than one
+textured plane, and shadows and the segmentation mask are not computed). The camera follows the
+base: it looks at the base link's centre from ``distance_m`` away, at ``yaw_deg`` and
+``pitch_deg``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,12 @@ import numpy as np
 
 from bodies.plan import BodyPlan, Shape
 from ecosystem.sim.pybullet_quiet import import_pybullet
+
+TILE_M = 0.25
+"""Side of a ground tile (m)."""
+TILES = 32
+"""Tiles along each side of the ground (8 m with :data:`TILE_M`)."""
+TILE_RGBA = ((0.82, 0.84, 0.86, 1.0), (0.62, 0.66, 0.72, 1.0))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -97,7 +105,8 @@ def _frame(pb: ModuleType, client: int, camera: Camera, projection: Any,
         pitch=camera.pitch_deg, roll=0.0, upAxisIndex=2, physicsClientId=client)
     _, _, rgba, _, _ = pb.getCameraImage(
         camera.width, camera.height, viewMatrix=view, projectionMatrix=projection,
-        renderer=pb.ER_TINY_RENDERER, physicsClientId=client)
+        renderer=pb.ER_TINY_RENDERER, flags=pb.ER_NO_SEGMENTATION_MASK, shadow=0,
+        physicsClientId=client)
     pixels = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)
     return np.ascontiguousarray(pixels[:, :, :3])
 
@@ -105,15 +114,27 @@ def _frame(pb: ModuleType, client: int, camera: Camera, projection: Any,
 def _scene(pb: ModuleType, client: int, plan: BodyPlan) -> list[int]:
     """The ground and one visual-only body per link (the link's shapes at the development
     pose); the bodies' ids in link order."""
-    import pybullet_data
-
-    pb.loadURDF(f"{pybullet_data.getDataPath()}/plane.urdf", physicsClientId=client)
+    _checkerboard(pb, client)
     bodies = []
     for link in plan.links:
         visual = _visual_shapes(pb, client, link.shapes)
         bodies.append(pb.createMultiBody(baseMass=0.0, baseVisualShapeIndex=visual,
                                          physicsClientId=client))
     return bodies
+
+
+def _checkerboard(pb: ModuleType, client: int) -> None:
+    """:data:`TILES` x :data:`TILES` ground tiles of two colours, centred on the origin, their
+    top at z = 0."""
+    half = [TILE_M / 2.0, TILE_M / 2.0, 0.001]
+    shapes = [pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba),
+                                   physicsClientId=client) for rgba in TILE_RGBA]
+    offset = (TILES - 1) / 2.0
+    for i in range(TILES):
+        for j in range(TILES):
+            pb.createMultiBody(0.0, baseVisualShapeIndex=shapes[(i + j) % 2],
+                               basePosition=[(i - offset) * TILE_M, (j - offset) * TILE_M, -0.001],
+                               physicsClientId=client)
 
 
 def _visual_shapes(pb: ModuleType, client: int, shapes: tuple[Shape, ...]) -> int:
