@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import socket
 from dataclasses import dataclass
-from urllib.parse import urlparse
+from pathlib import Path
+from urllib.parse import quote, urlparse
 
 import rerun as rr
 
@@ -56,6 +57,21 @@ def check_viewer_answers(url: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None
         ) from None
 
 
+def send_recording(url: str, path: Path, *, recording_id: str) -> bool:
+    """Stream the recording file ``path`` to the viewer at ``url`` as recording ``recording_id``
+    (what a resumed run recorded before); False when the viewer cannot be reached."""
+    stream = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
+    stream.set_sinks(rr.GrpcSink(url))
+    try:
+        stream.log_file_from_path(path)
+        stream.flush(timeout_sec=30.0)
+    except RuntimeError:
+        return False
+    finally:
+        stream.disconnect()
+    return True
+
+
 @dataclass
 class LiveViewer:
     """The viewer a run streams to: ``url`` for gRPC sinks, ``web_url`` to open in a browser
@@ -82,7 +98,7 @@ class LiveViewer:
             web_url = None
             if web_port is not None:
                 rr.serve_web_viewer(web_port=web_port, open_browser=False, connect_to=url)
-                web_url = f"http://127.0.0.1:{web_port}/?url={url}"
+                web_url = f"http://127.0.0.1:{web_port}/?url={quote(url, safe='')}"
         except (RuntimeError, OSError) as error:
             server.disconnect()
             raise LiveViewerError(
@@ -103,5 +119,6 @@ __all__ = [
     "LiveViewer",
     "LiveViewerError",
     "check_viewer_answers",
+    "send_recording",
     "viewer_address",
 ]

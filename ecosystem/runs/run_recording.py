@@ -66,16 +66,19 @@ LINEAGE_HEIGHT = 400.0
 
 @dataclass(frozen=True)
 class RecordingState:
-    """What ``run.rrd`` holds: generations ``0 .. generations-1``, the episodes of ``ids``, and
-    the layout's tabs (id, title, joint names)."""
+    """What ``run.rrd`` holds: generations ``0 .. generations-1``, the episodes of ``ids``, the
+    layout's tabs (id, title, joint names), and the Rerun recording id it was written under
+    (kept, so that a run directory moved or copied goes on in the same recording)."""
 
     generations: int = 0
     ids: tuple[int, ...] = ()
     tabs: tuple[tuple[int, str, tuple[str, ...]], ...] = ()
+    recording_id: str = ""
 
     def to_json(self) -> str:
         return json.dumps({"generations": self.generations, "ids": list(self.ids),
-                           "tabs": [[i, t, list(j)] for i, t, j in self.tabs]})
+                           "tabs": [[i, t, list(j)] for i, t, j in self.tabs],
+                           "recording_id": self.recording_id})
 
     @classmethod
     def from_json(cls, text: str | None) -> RecordingState:
@@ -83,12 +86,14 @@ class RecordingState:
             return cls()
         data = json.loads(text)
         return cls(generations=int(data["generations"]), ids=tuple(data["ids"]),
-                   tabs=tuple((int(i), str(t), tuple(j)) for i, t, j in data["tabs"]))
+                   tabs=tuple((int(i), str(t), tuple(j)) for i, t, j in data["tabs"]),
+                   recording_id=str(data.get("recording_id", "")))
 
 
-def settled_state(store: RunStore, path: Path) -> RecordingState:
+def settled_state(store: RunStore, path: Path, recording_id: str = "") -> RecordingState:
     """The state of ``path`` after completing (or dropping) what a kill interrupted; the files a
-    kill left beside it are removed. A run without an account restarts its recording."""
+    kill left beside it are removed. A run without an account restarts its recording, under
+    ``recording_id``."""
     state = RecordingState.from_json(store.meta(STATE_KEY))
     pending = RecordingState.from_json(store.meta(PENDING_KEY))
     following = rrd_files.next_path(path)
@@ -101,7 +106,7 @@ def settled_state(store: RunStore, path: Path) -> RecordingState:
     rrd_files.remove_leftovers(path)
     if state.generations == 0 or not path.exists():
         path.unlink(missing_ok=True)  # a file without an account (older code): made again
-        state = RecordingState()
+        state = RecordingState(recording_id=recording_id)
         store.set_meta(STATE_KEY, state.to_json())
     store.set_meta(PENDING_KEY, state.to_json())
     return state
@@ -114,13 +119,25 @@ class RunRecording:
     def __init__(self, store: RunStore, config: EvolveConfig, *, live_url: str | None = None):
         self.store, self.config, self.live_url = store, config, live_url
         self.path = store.directory / RRD_NAME
-        self.recording_id = (
-            f"{config.experiment.name}-{config.experiment.seed}-{store.directory.name}"
+        self.state = settled_state(
+            store, self.path,
+            f"{config.experiment.name}-{config.experiment.seed}-{store.directory.name}",
         )
-        self.state = settled_state(store, self.path)
+
+    @property
+    def recording_id(self) -> str:
+        return self.state.recording_id
 
     def catch_up(self) -> None:
-        """Record the stored generations that ``run.rrd`` does not hold yet."""
+        """Send a live viewer what ``run.rrd`` holds already (a resumed run), then record the
+        stored generations that it does not hold yet."""
+        if self.live_url is not None and self.state.generations > 0:
+            from ecosystem.runs.live import send_recording
+
+            if not send_recording(self.live_url, self.path, recording_id=self.recording_id):
+                log.warning("live viewer at %s does not answer; recording to the file only",
+                            self.live_url)
+                self.live_url = None
         for row in self.store.generations():
             self.generation_stored(row)
 

@@ -5,16 +5,19 @@ replays of a generation in one file, MP4 videos of an episode."""
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import socket
 import sqlite3
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import imageio.v2 as imageio
 import pytest
+from rerun.chunk import RrdReader
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.config import EvolveConfig, config_to_toml
@@ -177,34 +180,86 @@ def test_a_recording_without_an_account_is_made_again(tmp_path: Path) -> None:
     with _store(tmp_path) as store:
         path = store.directory / "run.rrd"
         path.write_bytes(b"written at the end by older code")
-        assert settled_state(store, path) == RecordingState()
+        assert settled_state(store, path, "rid") == RecordingState(recording_id="rid")
         assert not path.exists()
+
+
+class SavingViewer:
+    """``rerun --port P --save FILE``: a headless viewer that writes what it receives."""
+
+    def __init__(self, path: Path) -> None:
+        self.port, self.path = free_port(), path
+        self.process = subprocess.Popen(
+            [*rrd_files.rerun_command("--port", str(self.port), "--save", str(path))],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        wait_for_port(self.port)
+        self.url = f"rerun+http://127.0.0.1:{self.port}/proxy"
+
+    def received(self) -> Counter[str]:
+        self.process.send_signal(signal.SIGINT)  # it writes its footer and ends
+        self.process.wait(timeout=30)
+        return rows_per_entity(self.path)
+
+
+def wait_for_port(port: int, timeout_s: float = 30.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
+            return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise
+            time.sleep(0.1)
 
 
 @pytest.mark.filterwarnings("ignore:RRD file has no footer")
 def test_connect_streams_the_run_to_a_viewer(tiny_config: Path, tmp_path: Path) -> None:
-    port = free_port()
-    received = tmp_path / "received.rrd"
-    viewer = subprocess.Popen(
-        [sys.executable, "-m", "rerun", "--port", str(port), "--save", str(received)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    viewer = SavingViewer(tmp_path / "received.rrd")
     try:
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=0.5).close()
-                break
-            except OSError:
-                time.sleep(0.1)
-        url = f"rerun+http://127.0.0.1:{port}/proxy"
         assert main(["evolve", str(tiny_config), "--run", str(tmp_path / "run"),
-                     "--connect", url]) == 0
+                     "--connect", viewer.url]) == 0
     finally:
-        viewer.send_signal(signal.SIGINT)
-        viewer.wait(timeout=30)
-    rows = rows_per_entity(received)
+        rows = viewer.received()
     assert rows["/population/best"] == 3
     assert rows["/lineage"] >= 1
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")
+def test_a_viewer_of_a_resumed_run_sees_it_from_its_start(
+    finished_run: Path, tmp_path: Path
+) -> None:
+    run_dir = tmp_path / "copy"
+    shutil.copytree(finished_run, run_dir, ignore=shutil.ignore_patterns("run.lock", "*.mp4"))
+    viewer = SavingViewer(tmp_path / "received.rrd")
+    try:
+        assert main(["evolve", "--run", str(run_dir), "--resume", "--connect", viewer.url]) == 0
+    finally:
+        rows = viewer.received()
+    assert rows["/population/best"] == 3  # what run.rrd held, sent once
+    assert rows["/individuals/3/world/body/base"] == 13
+    assert_whole_run_recording(run_dir / "run.rrd")  # nothing appended twice
+    assert [s.recording_id for s in RrdReader(viewer.path).recordings()] == ["tiny-5-tiny"]
+
+
+def test_a_recording_served_over_http_for_a_remote_browser(finished_run: Path) -> None:
+    """The command the README gives for a remote machine: ``rerun --serve-web RUN/run.rrd``."""
+    import urllib.request
+
+    web_port, grpc_port = free_port(), free_port()
+    server = subprocess.Popen(
+        rrd_files.rerun_command("--serve-web", str(finished_run / "run.rrd"),
+                                "--web-viewer-port", str(web_port), "--port", str(grpc_port)),
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        wait_for_port(web_port)
+        with urllib.request.urlopen(f"http://127.0.0.1:{web_port}/", timeout=10) as answer:
+            assert answer.status == 200
+            assert b"<html" in answer.read(2000).lower()
+        wait_for_port(grpc_port)
+    finally:
+        server.send_signal(signal.SIGINT)
+        server.wait(timeout=30)
 
 
 def test_connect_to_no_viewer_is_one_line_and_exit_2(
@@ -225,6 +280,7 @@ def test_connect_to_no_viewer_is_one_line_and_exit_2(
 
 def test_served_viewer_answers_over_http() -> None:
     import urllib.request
+    from urllib.parse import quote
 
     from ecosystem.runs.live import LiveViewer
 
@@ -234,7 +290,7 @@ def test_served_viewer_answers_over_http() -> None:
         with urllib.request.urlopen(f"http://127.0.0.1:{web_port}/", timeout=10) as answer:
             assert answer.status == 200
             assert b"<html" in answer.read(2000).lower()
-        assert viewer.web_url is not None and viewer.url in viewer.web_url
+        assert viewer.web_url is not None and quote(viewer.url, safe="") in viewer.web_url
     finally:
         viewer.close()
 
