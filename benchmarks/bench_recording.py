@@ -10,9 +10,10 @@ MP4 video of one episode.
 2. The recording is then made from that stored run, generation after generation, exactly as
    ``tol evolve`` makes it while running (:class:`ecosystem.runs.run_recording.RunRecording`), in
    two variants: ``best`` (``recording.all_episodes = false``: each generation's best episode)
-   and ``all`` (every individual's episode). Per generation: the time to write its segment (the
-   re-simulations and the Rerun logging), the time to merge it into ``run.rrd``, and the file's
-   size after.
+   and ``all`` (every individual's episode), the episodes re-simulated on a pool of
+   ``--workers``. Per generation: the time to write its segment (the re-simulations and the
+   Rerun logging), the time to merge it into ``run.rrd``, and the file's size after; the mean
+   per generation leaves out generation 0 (it starts the pool, which a run has running already).
 3. The best individual is filmed (``tol replay --mp4``) at ``--fps`` and ``--size``.
 
 Results: ``benchmarks/results/recording.json`` and ``recording.md``. Wall-clock times depend on
@@ -81,8 +82,10 @@ def evolution_seconds(store: RunStore) -> list[float]:
     return [b - a for a, b in itertools.pairwise(ends)]
 
 
-def record_variant(source: Path, config: EvolveConfig, all_episodes: bool) -> dict[str, Any]:
-    """Make the run recording of the stored run at ``source`` generation by generation."""
+def record_variant(source: Path, config: EvolveConfig, all_episodes: bool,
+                   workers: int) -> dict[str, Any]:
+    """Make the run recording of the stored run at ``source`` generation by generation, its
+    episodes re-simulated on a pool of ``workers`` (as ``tol evolve`` does)."""
     recording = dataclasses.replace(config.recording, rrd=True, all_episodes=all_episodes)
     config = dataclasses.replace(config, recording=recording)
     with tempfile.TemporaryDirectory() as scratch:
@@ -90,8 +93,10 @@ def record_variant(source: Path, config: EvolveConfig, all_episodes: bool) -> di
         copy.mkdir()
         for name in ("run.sqlite", "config.toml"):
             shutil.copy2(source / name, copy / name)
-        with RunStore.open(copy, writer=True) as store:
-            run_recording = RunRecording(store, config)
+        with RunStore.open(copy, writer=True) as store, open_executor(
+            "local", workers=workers, scheduler=None
+        ) as executor:
+            run_recording = RunRecording(store, config, executor=executor)
             rows = []
             for generation in store.generations():
                 individuals = store.individuals()
@@ -118,7 +123,9 @@ def record_variant(source: Path, config: EvolveConfig, all_episodes: bool) -> di
         "episodes": episodes,
         "rrd_bytes": total_bytes,
         "bytes_per_episode": total_bytes / max(episodes, 1),
-        "record_s_per_generation": sum(r["segment_s"] + r["merge_s"] for r in rows) / len(rows),
+        # generation 0 starts the worker pool, which a run has started already: left out
+        "record_s_per_generation": sum(r["segment_s"] + r["merge_s"] for r in rows[1:])
+        / max(len(rows) - 1, 1),
         "verified": problem is None,
     }
 
@@ -141,7 +148,8 @@ def markdown(result: dict[str, Any]) -> str:
     evolution = result["evolution_s_per_generation"]
     lines = [
         "| recording | episodes in run.rrd | run.rrd (bytes) | bytes per episode | "
-        "recording s per generation | evolution s per generation | recording / evolution |",
+        "recording s per generation (1 on) | evolution s per generation | "
+        "recording / evolution |",
         "|---|---|---|---|---|---|---|",
     ]
     for variant in result["variants"]:
@@ -151,6 +159,12 @@ def markdown(result: dict[str, Any]) -> str:
             f"| {name} | {variant['episodes']} | {variant['rrd_bytes']:,} | "
             f"{variant['bytes_per_episode']:,.0f} | {per_generation:.2f} | {evolution:.2f} | "
             f"{per_generation / evolution:.1%} |")
+    best, every = result["variants"]
+    marginal = (every["rrd_bytes"] - best["rrd_bytes"]) / max(
+        every["episodes"] - best["episodes"], 1)
+    result["bytes_per_added_episode"] = marginal
+    lines += ["", f"Each episode added to run.rrd costs {marginal:,.0f} bytes "
+              f"({marginal / result['episode_s'] / 1000:.0f} kB per simulated second at 30 Hz)."]
     video = result["video"]
     lines += ["", f"MP4 of individual {video['id']} ({video['episode_s']:g} s episode): "
               f"{video['frames']} frames at {video['fps']} fps, {video['size'][0]}x"
@@ -168,7 +182,8 @@ def main() -> None:
     parser.add_argument("--size", type=frame_size, default=(640, 480))
     args = parser.parse_args()
     config = evolved_run(args.run, args.workers)
-    variants = [record_variant(args.run, config, all_episodes) for all_episodes in (False, True)]
+    variants = [record_variant(args.run, config, all_episodes, args.workers)
+                for all_episodes in (False, True)]
     with RunStore.open(args.run) as store:
         gaps = evolution_seconds(store)
         video = film_best(store, config, args.fps, args.size, args.run / "best.mp4")
@@ -183,9 +198,10 @@ def main() -> None:
         "variants": variants,
         "video": video,
     }
+    text = markdown(result)
     (RESULTS / "recording.json").write_text(json.dumps(result, indent=2) + "\n")
-    (RESULTS / "recording.md").write_text(markdown(result))
-    print(markdown(result))
+    (RESULTS / "recording.md").write_text(text)
+    print(text)
 
 
 if __name__ == "__main__":

@@ -186,7 +186,8 @@ def run_evolve(args: argparse.Namespace) -> int:
             else:
                 store.write_config_copy()  # in case a kill came between the database and the copy
             print(f"run directory: {directory}", flush=True)
-            recording = _recording(store, config, None if live is None else live.url)
+            recording = _recording(store, config, None if live is None else live.url,
+                                   executor)
             final = _evolve_in(store, config, executor, recording)
     finally:
         if store is not None:
@@ -267,14 +268,16 @@ def _executor(config: EvolveConfig) -> AbstractContextManager[Executor | None]:
     return open_executor(execution.executor, workers=workers, scheduler=scheduler)
 
 
-def _recording(store: Any, config: EvolveConfig, live_url: str | None) -> Any:
+def _recording(store: Any, config: EvolveConfig, live_url: str | None,
+               executor: Executor | None) -> Any:
     """The run recording (None when ``recording.rrd`` is off), holding every generation stored
-    so far (a resumed run records what a kill left unrecorded)."""
+    so far (a resumed run records what a kill left unrecorded); its episodes re-simulated
+    through the run's executor."""
     if not config.recording.rrd:
         return None
     from ecosystem.runs.run_recording import RunRecording
 
-    recording = RunRecording(store, config, live_url=live_url)
+    recording = RunRecording(store, config, live_url=live_url, executor=executor)
     recording.catch_up()
     return recording
 

@@ -18,7 +18,9 @@ A file of one individual (``tol replay RUN --individual N``) keeps the single-ep
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
+from concurrent.futures import Executor
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -100,11 +102,53 @@ def individual_title(row: IndividualRow) -> str:
     return f"#{row.id} gen {row.generation} fitness {row.fitness:.2f}"
 
 
+@dataclass(frozen=True)
+class Replay:
+    """A replayed episode as a recorder receives it (``problem`` when there is none): what a
+    worker process hands back to the one that records."""
+
+    plan: BodyPlan | None
+    outcome: Outcome | None
+    link_motions: np.ndarray | None
+    problem: str | None = None
+
+
+class _Capture:
+    """Keeps the episode the simulator hands over."""
+
+    link_motions: np.ndarray | None = None
+
+    def record_episode(
+        self, plan: BodyPlan, outcome: Outcome, *, link_motions: np.ndarray | None = None
+    ) -> None:
+        self.link_motions = link_motions
+
+
+def replayed(row: IndividualRow, config: EvolveConfig) -> Replay:
+    """Re-simulate ``row`` at the recording rate (in any process: the result pickles)."""
+    capture = _Capture()
+    try:
+        plan, outcome = replay_outcome(row, config, recorder=capture)
+    except StoreError as error:
+        return Replay(None, None, None, problem=str(error))
+    return Replay(plan, outcome, capture.link_motions)
+
+
+def replayed_all(rows: Sequence[IndividualRow], config: EvolveConfig,
+                 executor: Executor | None = None) -> list[Replay]:
+    """:func:`replayed` for every row, in parallel through ``executor`` when given."""
+    if executor is None or len(rows) <= 1:
+        return [replayed(row, config) for row in rows]
+    return list(executor.map(replayed, rows, [config] * len(rows)))
+
+
 def log_individual(
-    recorder: RerunRecorder, row: IndividualRow, config: EvolveConfig
+    recorder: RerunRecorder, row: IndividualRow, config: EvolveConfig,
+    replay: Replay | None = None,
 ) -> tuple[str, ...] | None:
-    """Replay ``row`` into ``recorder`` under ``individuals/<id>`` (module doc); its joint names,
-    or None when it cannot be replayed (then only a note is logged)."""
+    """Log ``row`` into ``recorder`` under ``individuals/<id>`` (module doc), from ``replay``
+    (re-simulated here without it); its joint names, or None when it cannot be replayed (then
+    only a note is logged)."""
     import rerun as rr
 
     from ecosystem.runs.recorder import joint_names
@@ -117,12 +161,13 @@ def log_individual(
         f"# individual {row.id}\n\ngeneration {row.generation}, slot {row.slot}, parents "
         f"{parents}\n\nstored fitness **{row.fitness:.6g}** ({row.reason}), "
         f"{row.evaluations} evaluations in infancy"))
-    try:
-        _, outcome = replay_outcome(row, config,
-                                    recorder=PrefixedRecorder(recorder, prefix, genome_text(row)))
-    except StoreError as error:
-        recorder.log_text(f"{prefix}/fitness", f"not replayable: {error}")
+    replay = replayed(row, config) if replay is None else replay
+    if replay.plan is None or replay.outcome is None:
+        recorder.log_text(f"{prefix}/fitness", f"not replayable: {replay.problem}")
         return None
+    outcome = replay.outcome
+    recorder.record_episode(replay.plan, outcome, link_motions=replay.link_motions,
+                            prefix=prefix, genome_text=genome_text(row))
     if row.curve:
         recorder.log_series(f"{prefix}/learning_curve", row.curve, timeline="evaluation",
                             name=f"individual {row.id}")
@@ -183,7 +228,8 @@ def replay_report(row: IndividualRow, outcome: Outcome, **paths: Path) -> dict[s
 
 
 def replay_individuals(
-    store: RunStore, rows: Sequence[IndividualRow], path: str | Path, *, name: str
+    store: RunStore, rows: Sequence[IndividualRow], path: str | Path, *, name: str,
+    executor: Executor | None = None,
 ) -> dict[str, Any]:
     """Re-simulate ``rows`` into one file at ``path``, one entity per individual (module doc),
     opening on a tab per individual; a JSON-able report (``rrd``, ``ids``, ``not_replayable``)."""
@@ -198,8 +244,8 @@ def replay_individuals(
         path, recording_id=f"{store.directory.name}-{name}", episode_layout=False
     ) as rec:
         _log_view_coordinates(rec)
-        for row in rows:
-            joints = log_individual(rec, row, config)
+        for row, replay in zip(rows, replayed_all(rows, config, executor), strict=True):
+            joints = log_individual(rec, row, config, replay)
             if joints is None:
                 missing.append(row.id)
             else:
@@ -230,6 +276,7 @@ def rows_of_generation(store: RunStore, generation: int | None) -> list[Individu
 __all__ = [
     "CELL_M",
     "PrefixedRecorder",
+    "Replay",
     "genome_text",
     "individual_prefix",
     "individual_title",
@@ -238,5 +285,7 @@ __all__ = [
     "replay_individuals",
     "replay_outcome",
     "replay_report",
+    "replayed",
+    "replayed_all",
     "rows_of_generation",
 ]

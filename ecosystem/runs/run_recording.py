@@ -38,6 +38,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -47,7 +48,12 @@ import numpy as np
 from ecosystem.experiment.config import EvolveConfig, config_to_toml
 from ecosystem.experiment.store import RRD_NAME, GenerationRow, IndividualRow, RunStore
 from ecosystem.runs import rrd_files
-from ecosystem.runs.replay import individual_prefix, individual_title, log_individual
+from ecosystem.runs.replay import (
+    individual_prefix,
+    individual_title,
+    log_individual,
+    replayed_all,
+)
 
 if TYPE_CHECKING:
     from ecosystem.runs.recorder import RerunRecorder
@@ -114,10 +120,12 @@ def settled_state(store: RunStore, path: Path, recording_id: str = "") -> Record
 
 class RunRecording:
     """Appends each stored generation to ``RUN/run.rrd`` (module doc); ``live_url``: stream the
-    same to that viewer."""
+    same to that viewer; ``executor``: where the episodes are re-simulated (in parallel)."""
 
-    def __init__(self, store: RunStore, config: EvolveConfig, *, live_url: str | None = None):
+    def __init__(self, store: RunStore, config: EvolveConfig, *, live_url: str | None = None,
+                 executor: Executor | None = None):
         self.store, self.config, self.live_url = store, config, live_url
+        self.executor = executor
         self.path = store.directory / RRD_NAME
         self.state = settled_state(
             store, self.path,
@@ -182,8 +190,10 @@ class RunRecording:
             _log_lineage(recorder, rows)
             recorder.log_text("run/summary",
                               _summary_text(self.config, self.store.generations()))
-            for row in self._episode_rows(generation, rows):
-                joints = log_individual(recorder, row, self.config)
+            episodes = self._episode_rows(generation, rows)
+            replays = replayed_all(episodes, self.config, self.executor)
+            for row, replay in zip(episodes, replays, strict=True):
+                joints = log_individual(recorder, row, self.config, replay)
                 recorded.append(row.id)
                 if joints is not None and row.id == generation.best_id:
                     tabs = [(row.id, f"best of gen {generation.generation}: "

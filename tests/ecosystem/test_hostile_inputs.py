@@ -79,6 +79,12 @@ NUMBER_OPTIONS: list[tuple[list[str], str, tuple[float, float, bool]]] = [
     (["evolve"], "--seed", (0, 2**63 - 1, True)),
     (["evolve"], "--workers", (1, 1024, True)),
     (["replay", "no-such-run"], "--individual", (1, 2**63 - 1, True)),
+    (["replay", "no-such-run"], "--generation", (0, 10**6, True)),
+    (["replay", "no-such-run", "--individual", "1"], "--fps", (1, 240, True)),
+    (["simulate", "gecko"], "--fps", (1, 240, True)),
+    (["evolve"], "--grpc-port", (1, 65535, True)),
+    (["evolve"], "--web-port", (1, 65535, True)),
+    (["arena"], "--grpc-port", (1, 65535, True)),
     (["random-body", "--family", "robogen"], "--seed", (0, 2**63 - 1, True)),
     (["random-body", "--family", "robogen", "--seed", "1"], "--max-modules", (1, 10**6, True)),
     (["random-body", "--family", "robogen", "--seed", "1"], "--max-depth", (0, 10**6, True)),
@@ -275,6 +281,9 @@ OUTPUT_COMMANDS: list[tuple[list[str], str]] = [
     (["locokit", "learn", "--trials", "1", "--iterations", "1"], "--rrd"),
     (["report", "{run}"], "--png"),
     (["replay", "{run}", "--individual", "1"], "--rrd"),
+    (["replay", "{run}", "--individual", "1"], "--mp4"),
+    (["replay", "{run}", "--generation", "0"], "--rrd"),
+    (["simulate", "gecko", "--seconds", "0.5"], "--mp4"),
 ]
 
 
