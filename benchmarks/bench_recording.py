@@ -148,7 +148,7 @@ def markdown(result: dict[str, Any]) -> str:
     evolution = result["evolution_s_per_generation"]
     lines = [
         "| recording | episodes in run.rrd | run.rrd (bytes) | bytes per episode | "
-        "recording s per generation (1 on) | evolution s per generation | "
+        "recording s per generation (from 1) | evolution s per generation | "
         "recording / evolution |",
         "|---|---|---|---|---|---|---|",
     ]
