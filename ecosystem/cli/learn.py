@@ -213,16 +213,18 @@ def _record(
     (see :mod:`ecosystem.runs.recorder`).
     """
     from ecosystem.life.infancy_json import candidate_to_json
-    from ecosystem.runs.recorder import RerunRecorder
+    from ecosystem.runs.blueprints import learning_blueprint
+    from ecosystem.runs.recorder import RerunRecorder, joint_names
     from ecosystem.sim.episode import recording_settings, run_episode
 
     curve = np.asarray(result.curve, dtype=float)
-    with RerunRecorder(path, prefix="best") as recorder:
+    with RerunRecorder(path, prefix="best", episode_layout=False) as recorder:
         recorder.log_series("learning/fitness", curve, name="fitness")
         recorder.log_series("learning/best_so_far", np.maximum.accumulate(curve), name="best")
         recorder.log_text("learning/summary", _summary_markdown(result))
         controller = brain.controller_for(result.best_parameters)
-        run_episode(plan, controller, recording_settings(episode), recorder=recorder)
+        outcome = run_episode(plan, controller, recording_settings(episode), recorder=recorder)
+        recorder.send_blueprint(learning_blueprint("best", joint_names(outcome)))
         recorder.log_text(
             "best/parameters",
             json.dumps(candidate_to_json(result.best_parameters)),

@@ -11,7 +11,9 @@ One place builds them, from a few parts that new recordings compose:
   statistics, the lineage graph and the run summary;
 * :func:`arena_blueprint`: an arena run (3D arena, population, fitness, events, family graph);
 * :func:`life_blueprint`: a life on one clock (LocoKit): the episode views with the reward and
-  the phase shifts per window.
+  the phase shifts per window;
+* :func:`learning_blueprint`: a learning run (``tol learn``): the best episode and the learning
+  curve.
 
 A new recording (another robot, another study) calls :func:`episode_views` for each episode it
 logs in the recorder's layout, adds its own views (:func:`series_view` for a scalar subtree) and
@@ -133,6 +135,15 @@ def life_blueprint(prefix: str, joint_names: Sequence[str]) -> rrb.Blueprint:
     return blueprint(episode_views(prefix, joint_names, name="life", extra=extra))
 
 
+def learning_blueprint(prefix: str, joint_names: Sequence[str]) -> rrb.Blueprint:
+    """A learning run (``tol learn``): the best episode's views, with the learning curve (every
+    evaluation and the best so far, ``evaluation`` timeline) and the summary as tabs."""
+    extra = [series_view("learning curve (timeline: evaluation)", "learning",
+                         ["learning/fitness", "learning/best_so_far"]),
+             rrb.TextDocumentView(name="learning summary", origin="learning/summary")]
+    return blueprint(episode_views(prefix, joint_names, name="best episode", extra=extra))
+
+
 def arena_blueprint() -> rrb.Blueprint:
     """3D arena on the left; population, fitness, text log and family graph on the right."""
     return blueprint(
@@ -158,6 +169,7 @@ __all__ = [
     "episode_views",
     "individuals_blueprint",
     "joint_plots",
+    "learning_blueprint",
     "life_blueprint",
     "population_views",
     "run_blueprint",

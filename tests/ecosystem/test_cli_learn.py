@@ -13,6 +13,7 @@ import pytest
 from rerun.chunk import RrdReader
 
 from ecosystem.cli.main import main
+from tests.ecosystem.rrd_reading import view_origins
 
 ROOT = Path(__file__).resolve().parents[2]
 CHEAP = ["--evaluations", "3", "--seconds", "1", "--seed", "1"]
@@ -67,6 +68,9 @@ def test_rrd_recording_is_written(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert rows["/learning/fitness"] >= 3 and rows["/learning/best_so_far"] >= 3
     assert rows["/best/world/body/base"] > 1
     assert any(entity.startswith("/best/joints/") for entity in rows)
+    origins = view_origins(out)  # it opens on the best episode and the learning curve
+    assert {("3D", "best/world"), ("TimeSeries", "learning"),
+            ("TextDocument", "learning/summary")} <= origins
 
 
 def write_json(path: Path, data: object) -> Path:
