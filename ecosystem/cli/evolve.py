@@ -43,7 +43,12 @@ from ecosystem.cli.arguments import (
     worker_count,
 )
 from ecosystem.cli.errors import UserError
-from ecosystem.cli.live import add_live_arguments, check_live_arguments, live_viewer
+from ecosystem.cli.live import (
+    add_live_arguments,
+    check_live_arguments,
+    check_live_recording,
+    live_viewer,
+)
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
@@ -164,6 +169,7 @@ def run_evolve(args: argparse.Namespace) -> int:
     from ecosystem.experiment.config import check_components, config_to_toml
     from ecosystem.experiment.store import RunStore, check_new_run_directory
 
+    check_live_arguments(args)
     config = requested_config(args)
     directory = args.run if args.run is not None else default_run_directory(config)
     store: Any = None
@@ -179,7 +185,7 @@ def run_evolve(args: argparse.Namespace) -> int:
         check_new_run_directory(directory)
     _announce(config)
     try:
-        check_live_arguments(args, config.recording.rrd)
+        check_live_recording(args, config.recording.rrd)
         with live_viewer(args) as live, _executor(config) as executor:
             if store is None:
                 store = RunStore.create(directory, config_toml=config_to_toml(config))

@@ -13,7 +13,13 @@ from contextlib import contextmanager
 
 from ecosystem.cli.arguments import port
 from ecosystem.cli.errors import UserError
-from ecosystem.runs.live import DEFAULT_GRPC_PORT, DEFAULT_URL, DEFAULT_WEB_PORT, LiveViewer
+from ecosystem.runs.live import (
+    DEFAULT_GRPC_PORT,
+    DEFAULT_URL,
+    DEFAULT_WEB_PORT,
+    LiveViewer,
+    check_viewer_answers,
+)
 
 
 def add_live_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
@@ -31,11 +37,17 @@ def add_live_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
                         help=f"port of the served web viewer (--serve; {DEFAULT_WEB_PORT})")
 
 
-def check_live_arguments(args: argparse.Namespace, recording_on: bool = True) -> None:
-    """UserError for options that contradict each other (before anything starts);
-    ``recording_on``: whether the run records at all (a live view needs it)."""
+def check_live_arguments(args: argparse.Namespace) -> None:
+    """UserError for options that contradict each other, LiveViewerError for a ``--connect``
+    URL where no viewer answers: before anything starts."""
     if args.connect is not None and args.serve:
         raise UserError("--connect and --serve exclude each other: give one")
+    if args.connect is not None:
+        check_viewer_answers(args.connect)
+
+
+def check_live_recording(args: argparse.Namespace, recording_on: bool) -> None:
+    """UserError for a live view of a run that does not record (``recording_on`` False)."""
     if (args.connect is not None or args.serve) and not recording_on:
         raise UserError("--connect/--serve stream the recording, which this run turns off "
                         "(recording.rrd = false)")
@@ -60,4 +72,4 @@ def live_viewer(args: argparse.Namespace) -> Iterator[LiveViewer | None]:
         viewer.close()
 
 
-__all__ = ["add_live_arguments", "check_live_arguments", "live_viewer"]
+__all__ = ["add_live_arguments", "check_live_arguments", "check_live_recording", "live_viewer"]

@@ -278,6 +278,20 @@ def test_connect_to_no_viewer_is_one_line_and_exit_2(
         assert not (tmp_path / "new").exists()
 
 
+def test_resuming_with_no_viewer_leaves_the_run_as_it_was(
+    finished_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def listing() -> list[tuple[str, int, int]]:
+        return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns)
+                      for p in finished_run.iterdir())
+
+    before = listing()
+    url = f"rerun+http://127.0.0.1:{free_port()}/proxy"
+    assert main(["evolve", "--run", str(finished_run), "--resume", "--connect", url]) == 2
+    assert "no Rerun viewer answers there" in capsys.readouterr().err
+    assert listing() == before
+
+
 def test_served_viewer_answers_over_http() -> None:
     import urllib.request
     from urllib.parse import quote
