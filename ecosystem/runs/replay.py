@@ -114,9 +114,10 @@ class Replay:
 
 
 class _Capture:
-    """Keeps the episode the simulator hands over."""
+    """Keeps the link motions of the episode the simulator hands over."""
 
-    link_motions: np.ndarray | None = None
+    def __init__(self) -> None:
+        self.link_motions: np.ndarray | None = None
 
     def record_episode(
         self, plan: BodyPlan, outcome: Outcome, *, link_motions: np.ndarray | None = None
