@@ -52,7 +52,8 @@ class EvolutionRun:
     best: IndividualRow
     """Highest fitness of the final population (ties: the older)."""
     recording: Path | None
-    """``RUN/run.rrd``, or None when the config writes no recording."""
+    """``RUN/run.rrd`` (grown generation by generation, as by ``tol evolve``), or None when the
+    config writes no recording."""
 
     def summary(self) -> dict[str, Any]:
         """What ``tol report RUN --json`` prints: individuals and generations."""
@@ -146,7 +147,7 @@ def _run(
     progress: ProgressCallback | None,
 ) -> EvolutionRun:
     """Open the executor, create the run (``target`` a new directory) or take the opened one,
-    evolve, record; the store is closed whatever happens."""
+    evolve, recording each generation as it is stored; the store is closed whatever happens."""
     from ecosystem.experiment.config import config_to_toml
     from ecosystem.life.individual import live
     from ecosystem.life.population import best_of, evolve
@@ -160,9 +161,12 @@ def _run(
                 store = RunStore.create(target, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and copy
+            recording = _recording(store, config, running)
             try:
                 final = evolve(config, store, conceiver=Breeder(config=config), live=live,
-                               executor=running, progress=progress)
+                               executor=running, progress=progress,
+                               on_generation=None if recording is None
+                               else recording.generation_stored)
             except BrokenProcessPool as error:  # only a caller's pool: ours retries
                 raise EvolutionError(
                     f"the worker processes of the executor passed died ({error}); a pool that "
@@ -170,13 +174,13 @@ def _run(
                     "`if __name__ == \"__main__\":` (ecosystem.runs.executors.make_executor "
                     "can); the run can be resumed"
                 ) from None
-            recording = _record(store, config)
     finally:
         if store is not None:
             store.close()
     return EvolutionRun(directory=store.directory, config=config,
                         final_population=tuple(sorted(final, key=lambda row: row.id)),
-                        best=best_of(final), recording=recording)
+                        best=best_of(final),
+                        recording=None if recording is None else recording.path)
 
 
 @contextmanager
@@ -196,13 +200,16 @@ def _executor_of(config: EvolveConfig, executor: Executor | None) -> Iterator[Ex
         yield opened
 
 
-def _record(store: RunStore, config: EvolveConfig) -> Path | None:
+def _recording(store: RunStore, config: EvolveConfig, executor: Executor | None) -> Any:
+    """The run recording that grows with every stored generation (None when ``recording.rrd``
+    is off), caught up with what the store holds (:mod:`ecosystem.runs.run_recording`)."""
     if not config.recording.rrd:
         return None
-    from ecosystem.experiment.store import RRD_NAME
-    from ecosystem.runs.run_recording import write_run_recording
+    from ecosystem.runs.run_recording import RunRecording
 
-    return write_run_recording(store, config, store.directory / RRD_NAME)
+    recording = RunRecording(store, config, executor=executor)
+    recording.catch_up()
+    return recording
 
 
 def _refuse_inside_a_starting_worker() -> None:
