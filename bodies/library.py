@@ -24,7 +24,8 @@ connectors; all joints bend in the vertical plane, the organism lying flat):
 * **H-n**: a two-module cross-bar with a left and a right leg at each end (4 extremities).
 
 Bodies that are not trees of modules are built as plans: the LocoKit quadruped
-(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs). To add a reference body, add a
+(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs) and the hexapod of paper 002
+(:func:`bodies.hexapod.hexapod_plan`, six 2-DOF legs). To add a reference body, add a
 :class:`ReferenceBody` to ``_BUILT_IN`` (one entry).
 """
 
@@ -36,6 +37,7 @@ from dataclasses import dataclass, replace
 
 from bodies.develop import DevelopLimits, develop
 from bodies.errors import BodyError
+from bodies.hexapod import hexapod_plan
 from bodies.locokit import quadruped_plan
 from bodies.plan import BodyPlan
 from genome.body import BodyGenome, ModuleGene
@@ -176,6 +178,9 @@ _BUILT_IN: tuple[ReferenceBody, ...] = (
     ReferenceBody(name="locokit-quadruped", family="locokit", make_plan=quadruped_plan,
                   description=("LocoKit quadruped (paper 000 Fig. 2): 4 four-bar legs, 8 "
                                "continuously rotating actuators in the body, 4 loop constraints")),
+    ReferenceBody(name="hexapod", family="hexapod", make_plan=hexapod_plan,
+                  description=("hexapod (paper 002, Kafka): core and 6 legs of 2 servos "
+                               "(swing, lift), 12 active joints")),
 )
 
 REFERENCE_BODIES: dict[str, ReferenceBody] = {body.name: body for body in _BUILT_IN}

@@ -21,7 +21,14 @@ name            spec                                         options (see each m
 ``cppn-cpg``    :class:`CppnBrain` around ``CpgSpec``        cpg options, cppn_config
 ``cppn-spline`` :class:`CppnBrain` around ``SplineSpec``     spline options, cppn_config
 ``hyperneat``   :class:`CppnBrain` around ``SubstrateSpec``  omega_rad_s, cppn_config
+``ca``          :class:`brains.ca.CaBrain` (hexapod only)    discretization,
+                                                             automaton_period_s,
+                                                             initial_states,
+                                                             move_phase_fraction
 ==============  ===========================================  =================================
+
+:data:`BRAIN_NAMES` are the brains for any body; :data:`BODY_BRAINS` those for one body
+(``ca``: the lookup-table automata of paper 002 on the hexapod).
 
 Parameters are named ``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
 slot path), so :func:`map_parameters` carries learned values from one body to another.
@@ -49,6 +56,7 @@ from brains.base import (
     check_parameters,
 )
 from brains.cpg import CpgSpec
+from brains.ca import CaBrain, make_ca_brain
 from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain, make_cppn_brain
 from brains.hopf import HopfSpec
 from brains.sine import SineSpec
@@ -66,6 +74,9 @@ BRAIN_NAMES: tuple[str, ...] = (
     "hyperneat",
 )
 
+BODY_BRAINS: tuple[str, ...] = ("ca",)
+"""Brains for one body only (``make_brain`` raises BrainError for another body)."""
+
 _DIRECT: dict[str, type] = {
     "cpg": CpgSpec,
     "hopf": HopfSpec,
@@ -80,8 +91,11 @@ _INTERNAL_FIELDS = frozenset({"topology", "brain_name"})
 
 def brain_options(name: str) -> tuple[str, ...]:
     """The option names ``make_brain(name, ...)`` accepts."""
+    if name == "ca":
+        return tuple(f.name for f in dataclasses.fields(CaBrain) if f.init)
     if name not in _DIRECT:
-        raise BrainError(f"unknown brain {name!r}; known: {', '.join(BRAIN_NAMES)}")
+        known = ", ".join(BRAIN_NAMES + BODY_BRAINS)
+        raise BrainError(f"unknown brain {name!r}; known: {known}")
     fields = [f.name for f in dataclasses.fields(_DIRECT[name]) if f.name not in _INTERNAL_FIELDS]
     if _DIRECT[name] is CpgSpec:
         fields.append("coupling_range")
@@ -98,6 +112,8 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
         raise BrainError(
             f"brain {name!r} has no option {unknown[0]!r}; options: {', '.join(allowed)}"
         )
+    if name == "ca":
+        return make_ca_brain(plan, **options)
     coupling_range = int(options.pop("coupling_range", DEFAULT_COUPLING_RANGE))
     cppn_config = options.pop("cppn_config", None)
     topology = BrainTopology.from_plan(plan, coupling_range=coupling_range)
@@ -133,11 +149,13 @@ def map_parameters(
 
 
 __all__ = [
+    "BODY_BRAINS",
     "BRAIN_NAMES",
     "Brain",
     "BrainError",
     "BrainSpec",
     "BrainTopology",
+    "CaBrain",
     "Candidate",
     "Controller",
     "CpgSpec",

@@ -3,7 +3,12 @@
 ``make_learner(name, x0=..., bounds=..., rng=..., **options)`` builds a learner by name;
 :data:`LEARNER_NAMES` lists them in a stable order. :func:`learner_genome_kind` says what
 candidates a learner proposes: ``"vector"`` learners take ``x0`` and ``bounds``, ``"cppn"``
-learners (NEAT) take ``cppn_config=...`` (and optionally ``seed_genome=...``) instead.
+learners (NEAT) take ``cppn_config=...`` (and optionally ``seed_genome=...``) instead;
+``"table"`` learners (the lookup-table GA) take ``x0`` (a table) and integer ``bounds``
+``(0, n_values - 1)`` and propose integer tables.
+
+Learners that learn online, step by step during a life (cooperative Q-learning), follow
+:class:`learners.online.OnlineLearner` instead of ask/tell (:data:`learners.online.ONLINE_LEARNERS`).
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from learners import (  # noqa: F401  (importing registers every learner)
     power,
     spsa,
     surrogate,
+    table_ga,
 )
 from learners.base import REGISTRY, Best, Learner, LearnerError, load_state, save_state
 
@@ -33,27 +39,36 @@ LEARNER_NAMES: tuple[str, ...] = (
     "surrogate",
     "cmaes",
     "neat",
+    "ga",
 )
 """Every learner's registry name, in the order of the documentation."""
 
 CPPN_LEARNERS: tuple[str, ...] = ("neat",)
 """The learners that evolve CPPN genomes."""
 
-VECTOR_LEARNERS: tuple[str, ...] = tuple(n for n in LEARNER_NAMES if n not in CPPN_LEARNERS)
+TABLE_LEARNERS: tuple[str, ...] = ("ga",)
+"""The learners over integer lookup tables."""
+
+VECTOR_LEARNERS: tuple[str, ...] = tuple(
+    n for n in LEARNER_NAMES if n not in CPPN_LEARNERS and n not in TABLE_LEARNERS
+)
 """The learners over float vectors."""
 
 _ARGUMENTS: dict[GenomeKind, tuple[str, ...]] = {
     "vector": ("x0", "bounds", "rng"),
     "cppn": ("cppn_config", "rng"),
+    "table": ("x0", "bounds", "rng"),
 }
 
 
 def learner_genome_kind(name: str) -> GenomeKind:
-    """What ``name`` proposes: ``"cppn"`` genomes or ``"vector"`` parameters; LearnerError if
-    unknown."""
+    """What ``name`` proposes: ``"cppn"`` genomes, ``"table"`` entries or ``"vector"``
+    parameters; LearnerError if unknown."""
     if name not in REGISTRY:
         raise LearnerError(f"unknown learner {name!r} (known: {', '.join(LEARNER_NAMES)})")
-    return "cppn" if name in CPPN_LEARNERS else "vector"
+    if name in CPPN_LEARNERS:
+        return "cppn"
+    return "table" if name in TABLE_LEARNERS else "vector"
 
 
 def make_learner(name: str, **arguments: Any) -> Learner:
@@ -64,7 +79,7 @@ def make_learner(name: str, **arguments: Any) -> Learner:
     """
     kind = learner_genome_kind(name)
     required = _ARGUMENTS[kind]
-    if kind == "vector" and "cppn_config" in arguments:
+    if kind != "cppn" and "cppn_config" in arguments:
         raise LearnerError(f"learner {name!r} takes x0 and bounds, not cppn_config")
     missing = [key for key in required if key not in arguments]
     if missing:
@@ -76,6 +91,7 @@ __all__ = [
     "CPPN_LEARNERS",
     "LEARNER_NAMES",
     "REGISTRY",
+    "TABLE_LEARNERS",
     "VECTOR_LEARNERS",
     "Best",
     "Learner",

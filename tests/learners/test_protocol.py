@@ -31,7 +31,7 @@ def new(name, seed=0, problem="rastrigin", **options):
 
 def test_registry_holds_exactly_the_documented_names():
     assert set(REGISTRY) == set(LEARNER_NAMES)
-    assert len(LEARNER_NAMES) == 9
+    assert len(LEARNER_NAMES) == 10
 
 
 @pytest.mark.parametrize("name", VECTOR_LEARNERS)
