@@ -3,18 +3,19 @@
 
 Layout (metres, x forward, y left, z up; the core's centre at the origin):
 
-* core: a box 0.40 x 0.15 x 0.05, 1.0 kg;
+* core: a box 0.40 x 0.15 x 0.12, 1.0 kg (tall, so that a raised foot clears the ground
+  even when the core lies on it);
 * legs ``FL, FR, CL, CR, RL, RR`` (forward, centre, rear; left, right) at x = +0.15, 0, -0.15
   on both sides. Each leg: a **swing** joint (vertical axis at y = +-0.085, the core's side)
   turns a hip servo box (0.03 cube, 0.06 kg); a **lift** joint (axis along x at y = +-0.10)
   turns the leg: a femur bar 0.08 long outwards (0.02 x 0.02 section, 0.03 kg), a tibia bar
   0.10 down (0.04 kg) and a spherical foot (radius 0.015, 0.02 kg) at y = +-0.18,
   z = -0.10. A leg weighs 0.15 kg, the robot 1.9 kg; the feet stand 0.115 below the core's
-  centre, the core's underside 0.09 above the ground.
+  centre, the core's underside 0.055 above the ground.
 * Joint signs: swing > 0 moves the foot forward (+x), lift > 0 raises it, on both sides.
   Servos: 1.5 N m, 6 rad/s (hobby servos like Kafka's); swing within +-0.6 rad, lift within
-  [-0.3, 0.9] rad. At swing 0.35 rad the foot is 3.3 cm ahead of the hip, at lift 0.45 rad
-  4.5 cm up.
+  [-0.3, 0.9] rad. At swing 0.35 rad the foot is 3.3 cm ahead of the hip, at lift 0.6 rad
+  7.7 cm up.
 
 Active joints, in order: ``FL.swing, FL.lift, FR.swing, FR.lift, ..., RR.lift`` (the leg
 order of :mod:`brains.automaton`).
@@ -35,7 +36,7 @@ HEXAPOD_LEGS: tuple[str, ...] = ("FL", "FR", "CL", "CR", "RL", "RR")
 class HexapodDesign:
     """Dimensions (m), masses (kg) and servo limits of the hexapod (see the module doc)."""
 
-    core_size_m: tuple[float, float, float] = (0.40, 0.15, 0.05)
+    core_size_m: tuple[float, float, float] = (0.40, 0.15, 0.12)
     core_mass_kg: float = 1.0
     leg_x_m: tuple[float, float, float] = (0.15, 0.0, -0.15)
     hip_y_m: float = 0.085

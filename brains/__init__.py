@@ -55,8 +55,8 @@ from brains.base import (
     Sensors,
     check_parameters,
 )
-from brains.cpg import CpgSpec
 from brains.ca import CaBrain, make_ca_brain
+from brains.cpg import CpgSpec
 from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain, make_cppn_brain
 from brains.hopf import HopfSpec
 from brains.sine import SineSpec

@@ -120,8 +120,8 @@ class Discretization:
 
 SWING_RAD = 0.35
 """Swing angle (rad) of a front zone (+) and a rear zone (-)."""
-LIFT_RAD = 0.45
-"""Lift angle (rad) of a raised zone (the foot about 4 cm up); lowered zones are at 0."""
+LIFT_RAD = 0.6
+"""Lift angle (rad) of a raised zone (the foot 7.7 cm up); lowered zones are at 0."""
 
 DISCRETIZATIONS: dict[str, Discretization] = {
     "4-zone": Discretization(
@@ -161,9 +161,10 @@ def check_table(table: np.ndarray, disc: Discretization) -> np.ndarray:
         raise AutomatonError(
             f"a {disc.name} table has {disc.table_size} entries, got {flat.size}"
         )
-    if flat.dtype.kind not in "iub":
-        if not np.all(np.isfinite(flat)) or not np.all(np.mod(flat, 1) == 0):
-            raise AutomatonError(f"{disc.name} table entries must be whole numbers")
+    whole = flat.dtype.kind in "iub" or (
+        np.all(np.isfinite(flat)) and np.all(np.mod(flat, 1) == 0))
+    if not whole:
+        raise AutomatonError(f"{disc.name} table entries must be whole numbers")
     values = flat.astype(np.int64)
     bad = np.flatnonzero((values < 0) | (values >= disc.n_outputs))
     if bad.size:

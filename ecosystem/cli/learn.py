@@ -12,6 +12,11 @@ JSON object: body, brain, learner, seed, evaluations, seconds, initial_fitness, 
 (re-simulated deterministically). ``--x0 FILE`` is a JSON list of initial parameters (or the
 output of ``tol learn --json``: its ``best_parameters``); ``--option`` passes a learner option
 (the value is read as JSON when it parses, else as a string).
+
+With ``--brain ca`` (the hexapod's lookup tables, paper 002) the learner is ``ga`` or
+``coop-q`` and the run is ``tol hexapod ga`` / ``tol hexapod coop-q`` (``--option`` sets
+generations, population, mutation_rate, keep; episodes, episode_steps, gamma, explore_start,
+explore_end); ``--evaluations`` and ``--seconds`` do not apply (trials are 30 automaton steps).
 """
 
 from __future__ import annotations
@@ -91,6 +96,10 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.runs.executors import open_executor
     from ecosystem.sim.episode import EpisodeSettings
 
+    if args.brain == "ca":  # the hexapod's automata learn by their own study's loops
+        from ecosystem.cli.hexapod import learn_command
+
+        return learn_command(args, parse_options(args.option))
     check_budget(args.evaluations)
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")

@@ -7,6 +7,9 @@ BODY is a reference body name (``tol bodies``), a body genome JSON file, or ``-`
 Without ``--params`` the brain is born with a random genome (:meth:`brains.base.Brain.random_genome`
 with ``rng = numpy.random.default_rng(S)``: a direct brain's ``initial_parameters(rng)``, a CPPN
 brain's random CPPN).
+For ``--brain ca`` (the hexapod's lookup tables) ``--params`` is a list of table entries (a
+binary table by default) or a table genome ``{"kind": "table", "layout": "4-zone", ...}``
+(:mod:`genome.table`), whose layout picks the discretization; without it, a random table.
 ``--params FILE`` is a JSON list of floats (or an object with ``parameters`` or
 ``best_parameters``, as ``tol learn --json`` prints), or a CPPN genome JSON for a CPPN brain; the
 brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length, or with a
@@ -38,7 +41,7 @@ if TYPE_CHECKING:
     from brains.base import Brain, Candidate, Controller
     from ecosystem.life.infancy_json import JsonValue
 
-BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat"
+BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat, ca (hexapod)"
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -67,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
     plan = resolve_body(args.body)
-    brain = make_brain(args.brain, plan)
+    brain = make_brain(args.brain, plan, **table_brain_options(args.brain, args.params))
     controller, brain_genome = make_controller(brain, args.params, np.random.default_rng(args.seed))
     try:
         outcome = _simulate(args, plan, controller, brain_genome)
@@ -121,12 +124,25 @@ def make_controller(
     return controller, candidate_to_json(candidate)
 
 
+def table_brain_options(brain: str, params: Path | None) -> dict[str, Any]:
+    """The ``ca`` brain's discretization from a table genome file's ``layout`` (else none)."""
+    if brain != "ca" or params is None:
+        return {}
+    data = read_json(params, "--params")
+    if isinstance(data, dict) and data.get("kind") == "table":
+        return {"discretization": data.get("layout")}
+    return {}
+
+
 def read_candidate(path: Path) -> Candidate:
     """A CPPN genome (bare, or wrapped as ``{"kind": "cppn", "cppn": {...}}``) or else a
     parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`) from ``path``."""
     from genome.cppn import CPPN_SCHEMA, CppnGenome
+    from genome.table import table_from_dict
 
     data = read_json(path, "--params")
+    if isinstance(data, dict) and data.get("kind") == "table":
+        return table_from_dict(data, str(path)).array()
     if isinstance(data, dict) and data.get("kind") == "cppn":
         data = data.get("cppn")
     if isinstance(data, dict) and data.get("schema") == CPPN_SCHEMA:

@@ -26,6 +26,7 @@ from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle, tripod
 from learners import make_learner
 from learners.table_ga import TableGA
 
+
 @dataclass(frozen=True, kw_only=True)
 class AutomatonSettings:
     """Paper 002 sec. 4: 4-zone, T = 50, and the GA's P = 50, G = 150, K = 15, pm = 0.005."""

@@ -63,8 +63,8 @@ def tripod_score(window: np.ndarray, disc: Discretization) -> np.ndarray:
     The mean of five parts, each in [0, 1]: ``window[0]`` comes back (on a cycle); over the
     cycle's steps (all L steps if it does not come back), the mean fraction of the 4 unison
     equalities (FL = CR, CR = RL, FR = CL, CL = RR), of legs stepping forward or staying, of
-    steps with support; and the fraction of (leg, zone) pairs visited in the cycle. It gives a search partial credit
-    on the way to a tripod (see :mod:`ecosystem.studies.hexapod.automaton`).
+    steps with support; and the fraction of (leg, zone) pairs visited in the cycle. It gives
+    a search partial credit on the way to a tripod (see :mod:`ecosystem.studies.hexapod.automaton`).
     """
     w = np.asarray(window, dtype=np.int64)
     steps = w.shape[0] - 1

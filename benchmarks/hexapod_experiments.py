@@ -1,0 +1,166 @@
+"""The hexapod experiments of paper 002 over several seeds (the numbers of the README).
+
+    python benchmarks/hexapod_experiments.py --part automaton|ga|coop-q|tripod
+           [--seeds 1 2 3 4 5] [--generations N] [--episodes 300]
+
+Writes ``benchmarks/results/hexapod_<part>.json`` (every run, and the median and interquartile
+range over the seeds) and the plots: ``hexapod_automaton_convergence.png``,
+``hexapod_ga_convergence.png`` (best and mean per generation, paper Fig. 4),
+``hexapod_coop_q_odometer.png`` (Fig. 6) and ``hexapod_coop_q_gaits.png`` (Fig. 7: four 100-step
+gait diagrams of the first seed). Wall times include the load of other processes on the machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def spread(values: list[float]) -> dict[str, float]:
+    """Median and interquartile range."""
+    q1, median, q3 = np.percentile(np.asarray(values, dtype=float), [25, 50, 75])
+    return {"median": float(median), "q1": float(q1), "q3": float(q3)}
+
+
+def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
+    from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
+    from ecosystem.studies.hexapod.gait_plot import plot_convergence
+
+    settings = AutomatonSettings(generations=generations)
+    runs = [evolve_tripod(settings, seed) for seed in seeds]
+    plot_convergence(RESULTS / "hexapod_automaton_convergence.png",
+                     [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
+                     "selection fitness (eq. 1 + graded)", "pure automaton GA")
+    rows = [{"seed": r.seed, "best_selection_fitness": r.best_fitness,
+             "best_tripod_fitness": _eq1(r.best_table, settings),
+             "generation_reached": r.generation_reached, "evaluations": r.evaluations,
+             "wall_s": r.wall_s} for r in runs]
+    return {"settings": vars(settings), "runs": rows,
+            "tripod_fitness": spread([r["best_tripod_fitness"] for r in rows]),
+            "selection_fitness": spread([r["best_selection_fitness"] for r in rows]),
+            "generation_reached": spread([r["generation_reached"] for r in rows]),
+            "wall_s_per_run": spread([r["wall_s"] for r in rows]),
+            "phase_locking_table_fitness": _eq1(None, settings)}
+
+
+def _eq1(table: np.ndarray | None, settings: Any) -> float:
+    from brains.automaton import discretization
+    from brains.ca_tables import phase_locking_table
+    from ecosystem.studies.hexapod.automaton import tripod_fitness
+
+    disc = discretization(settings.discretization)
+    chosen = phase_locking_table(disc.name) if table is None else table
+    return float(tripod_fitness(chosen, disc, settings.steps)[0][0])
+
+
+def tripod() -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from brains.ca_tables import always_advance_table
+    from ecosystem.studies.hexapod.walking import WalkSettings, trial_distance
+
+    settings = WalkSettings()
+    distance = trial_distance(reference_plan("hexapod"), always_advance_table(), settings)
+    return {"distance_m": distance, "per_step_m": distance / settings.steps,
+            "steps": settings.steps, "automaton_period_s": settings.automaton_period_s}
+
+
+def walking_ga(seeds: list[int], generations: int) -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from ecosystem.studies.hexapod.gait_plot import plot_convergence
+    from ecosystem.studies.hexapod.walking import WalkSettings, evolve_walking, is_tripod_table
+
+    plan, settings = reference_plan("hexapod"), WalkSettings()
+    runs = [evolve_walking(plan, settings, seed, generations=generations) for seed in seeds]
+    plot_convergence(RESULTS / "hexapod_ga_convergence.png",
+                     [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
+                     "forward distance in 30 steps (m)", "GA on the simulated hexapod")
+    rows = [{"seed": r.seed, "best_distance_m": r.best_distance_m,
+             "best_is_tripod": is_tripod_table(r.best_table, settings),
+             "evaluations": r.evaluations, "simulated_s": r.simulated_s, "wall_s": r.wall_s,
+             "best_per_generation": r.best_per_generation,
+             "mean_per_generation": r.mean_per_generation,
+             "best_table": [int(v) for v in r.best_table]} for r in runs]
+    return {"generations": generations, "population": 50, "keep": 15, "mutation_rate": 0.05,
+            "runs": rows, "best_distance_m": spread([r["best_distance_m"] for r in rows]),
+            "evaluations": spread([r["evaluations"] for r in rows]),
+            "simulated_s": spread([r["simulated_s"] for r in rows])}
+
+
+def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from brains.automaton import discretization
+    from ecosystem.cli.hexapod import _cubic_slope
+    from ecosystem.studies.hexapod.gait_plot import plot_gait_diagrams, plot_odometer
+    from ecosystem.studies.hexapod.walking import (
+        WalkSettings,
+        is_tripod_table,
+        learn_coop_q,
+        trial_distance,
+    )
+
+    plan, settings = reference_plan("hexapod"), WalkSettings()
+    runs = [learn_coop_q(plan, settings, seed, episodes=episodes) for seed in seeds]
+    hand = tripod()
+    curves = []
+    rows = []
+    for r in runs:
+        odometer = r.odometer_m
+        slope = _cubic_slope(np.arange(1, len(odometer) + 1), odometer)
+        curves.append((r.seed, odometer, slope, r.explore))
+        last = min(300, len(odometer) - 1)
+        rows.append({
+            "seed": r.seed, "odometer_m": float(odometer[-1]),
+            "final_slope_m_per_step": float(slope[-1]),
+            "last_300_steps_m_per_step": float((odometer[-1] - odometer[-1 - last]) / last),
+            "learned_distance_m": trial_distance(plan, r.learned_table, settings),
+            "learned_is_tripod": is_tripod_table(r.learned_table, settings),
+            "learning_steps": len(odometer), "windows": r.windows,
+            "simulated_s": r.simulated_s, "wall_s": r.wall_s,
+            "odometer_every_10_m": [float(v) for v in odometer[::10]],
+        })
+    plot_odometer(RESULTS / "hexapod_coop_q_odometer.png", curves, hand["per_step_m"])
+    steps = len(runs[0].configurations)
+    starts = [0, steps // 3, 2 * steps // 3, max(0, steps - 100)]
+    plot_gait_diagrams(RESULTS / "hexapod_coop_q_gaits.png", runs[0].configurations, starts,
+                       100, discretization("binary").zone_names)
+    return {"episodes": episodes, "hand_tripod": hand, "runs": rows,
+            **{key: spread([row[key] for row in rows]) for key in (
+                "final_slope_m_per_step", "last_300_steps_m_per_step", "learned_distance_m",
+                "odometer_m", "simulated_s", "windows")}}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--part", choices=("automaton", "ga", "coop-q", "tripod"), required=True)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    parser.add_argument("--generations", type=int, default=None)
+    parser.add_argument("--episodes", type=int, default=300)
+    args = parser.parse_args()
+    started = time.perf_counter()
+    if args.part == "automaton":
+        result = automaton(args.seeds, args.generations or 150)
+    elif args.part == "ga":
+        result = walking_ga(args.seeds, args.generations or 23)
+    elif args.part == "coop-q":
+        result = coop_q(args.seeds, args.episodes)
+    else:
+        result = tripod()
+    result["total_wall_s"] = time.perf_counter() - started
+    result["command"] = (f"python benchmarks/hexapod_experiments.py --part {args.part} --seeds "
+                         + " ".join(map(str, args.seeds))
+                         + (f" --generations {args.generations}" if args.generations else ""))
+    RESULTS.mkdir(exist_ok=True)
+    out = RESULTS / f"hexapod_{args.part.replace('-', '_')}.json"
+    out.write_text(json.dumps(result, indent=1), encoding="utf-8")
+    print(json.dumps({k: v for k, v in result.items() if k != "runs"}, indent=1))
+
+
+if __name__ == "__main__":
+    main()

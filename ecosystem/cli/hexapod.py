@@ -1,0 +1,180 @@
+"""``tol hexapod``: the hexapod experiments of paper 002 (Barfoot, Earon, D'Eleuterio 2006).
+
+    tol hexapod automaton [--seed 0] [--generations 150] [--json]
+    tol hexapod tripod    [--json]
+    tol hexapod ga        [--seed 0] [--generations 23] [--population 50] [--rrd OUT] [--json]
+    tol hexapod coop-q    [--seed 0] [--episodes 300] [--rrd OUT] [--json]
+
+``automaton``: the pure automaton experiment (sec. 4): the GA (P 50, K 15, pm 0.005) on the
+fraction of the 4096 initial configurations that reach the tripod within 50 steps. ``tripod``:
+the hand-designed tripod's forward travel in a 30-step trial. ``ga``: the GA on the simulated
+hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q-learning on it
+(sec. 7; 300 episodes of 10 steps). ``--rrd OUT`` records the best (learned) table's trial
+with its gait diagram. ``tol learn hexapod --brain ca --learner ga|coop-q`` runs the last two.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ecosystem.cli.arguments import positive_int, seed
+from ecosystem.cli.outputs import writable_output
+from ecosystem.cli.progress import StderrProgress
+
+
+def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
+    sub = parser.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT")
+    automaton = sub.add_parser("automaton", help="pure automaton experiment (sec. 4)")
+    automaton.add_argument("--generations", type=positive_int, default=150,
+                           help="GA generations (150)")
+    tripod = sub.add_parser("tripod", help="the hand-designed tripod's trial")
+    ga = sub.add_parser("ga", help="GA on the simulated hexapod (sec. 5)")
+    ga.add_argument("--generations", type=positive_int, default=23, help="generations (23)")
+    ga.add_argument("--population", type=positive_int, default=50, help="population (50)")
+    coop = sub.add_parser("coop-q", help="cooperative Q-learning on the hexapod (sec. 7)")
+    coop.add_argument("--episodes", type=positive_int, default=300, help="episodes (300)")
+    for p in (automaton, ga, coop):
+        p.add_argument("--seed", type=seed, default=0, help="random seed (0)")
+    for p in (ga, coop):
+        p.add_argument("--rrd", type=Path, default=None, metavar="OUT",
+                       help="record the best table's trial with its gait diagram")
+    for p in (automaton, tripod, ga, coop):
+        p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def run(args: argparse.Namespace) -> int:
+    if getattr(args, "rrd", None) is not None:
+        writable_output(args.rrd, "--rrd")
+    experiment = {"automaton": automaton, "tripod": tripod, "ga": walking_ga,
+                  "coop-q": coop_q}[args.experiment]
+    report = experiment(args)
+    if args.json:
+        print(json.dumps(report))
+    else:
+        for key, value in report.items():
+            if not isinstance(value, list):
+                print(f"{key:<22} {value}")
+    return 0
+
+
+def automaton(args: argparse.Namespace) -> dict[str, Any]:
+    from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
+
+    settings = AutomatonSettings(generations=args.generations)
+    with StderrProgress(settings.generations, head="automaton GA") as bar:
+        result = evolve_tripod(settings, args.seed,
+                               progress=lambda g, best: bar.show(g, best=f"{best:.4f}"))
+    return {"experiment": "automaton", "seed": args.seed, "best_fitness": result.best_fitness,
+            "generation_reached": result.generation_reached, "evaluations": result.evaluations,
+            "wall_s": round(result.wall_s, 3), "best_per_generation": result.best_per_generation,
+            "mean_per_generation": result.mean_per_generation,
+            "best_table": [int(v) for v in result.best_table]}
+
+
+def tripod(args: argparse.Namespace) -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from brains.ca_tables import always_advance_table
+    from ecosystem.studies.hexapod.walking import WalkSettings, trial_distance
+
+    settings = WalkSettings()
+    distance = trial_distance(reference_plan("hexapod"), always_advance_table(), settings)
+    return {"experiment": "tripod", "distance_m": distance, "steps": settings.steps,
+            "per_step_m": distance / settings.steps,
+            "automaton_period_s": settings.automaton_period_s}
+
+
+def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from ecosystem.studies.hexapod.walking import WalkSettings, evolve_walking, is_tripod_table
+
+    plan, settings = reference_plan("hexapod"), WalkSettings()
+    with StderrProgress(args.generations, head="hexapod GA") as bar:
+        result = evolve_walking(plan, settings, args.seed, generations=args.generations,
+                                population=args.population,
+                                progress=lambda g, best: bar.show(g, best=f"{best:.3f} m"),
+                                **options)
+    if args.rrd is not None:
+        _record(args.rrd, result.best_table, {"best_m": result.best_per_generation,
+                                              "mean_m": result.mean_per_generation})
+    return {"experiment": "ga", "seed": args.seed, "best_distance_m": result.best_distance_m,
+            "best_is_tripod": is_tripod_table(result.best_table, settings),
+            "evaluations": result.evaluations, "simulated_s": result.simulated_s,
+            "wall_s": round(result.wall_s, 3), "best_per_generation": result.best_per_generation,
+            "mean_per_generation": result.mean_per_generation,
+            "best_table": [int(v) for v in result.best_table]}
+
+
+def coop_q(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
+    from bodies.library import reference_plan
+    from ecosystem.studies.hexapod.walking import (
+        WalkSettings,
+        is_tripod_table,
+        learn_coop_q,
+        trial_distance,
+    )
+
+    plan, settings = reference_plan("hexapod"), WalkSettings()
+    options = {"episodes": args.episodes, **options}
+    total = int(options["episodes"]) * (int(options.get("episode_steps", 10)) + 1)
+    with StderrProgress(total, head="coop-q") as bar:
+        result = learn_coop_q(plan, settings, args.seed,
+                              on_window=lambda w: bar.show(w.index + 1), **options)
+    odometer = result.odometer_m
+    steps = np.arange(1, len(odometer) + 1)
+    slope = _cubic_slope(steps, odometer)
+    if args.rrd is not None:
+        _record(args.rrd, result.learned_table, {"odometer_m": list(odometer)})
+    return {"experiment": "coop-q", "seed": args.seed, "odometer_m": float(odometer[-1]),
+            "final_slope_m_per_step": float(slope[-1]),
+            "learned_distance_m": trial_distance(plan, result.learned_table, settings),
+            "learned_is_tripod": is_tripod_table(result.learned_table, settings),
+            "windows": result.windows, "simulated_s": result.simulated_s,
+            "wall_s": round(result.wall_s, 3), "curve": [float(v) for v in odometer],
+            "slope_m_per_step": [float(v) for v in slope],
+            "configurations": result.configurations.tolist(),
+            "best_table": [int(v) for v in result.learned_table]}
+
+
+def _cubic_slope(steps: np.ndarray, odometer: np.ndarray) -> np.ndarray:
+    """The derivative of a cubic fitted to the odometer (paper Fig. 6, middle), m per step."""
+    coefficients = np.polyfit(steps, odometer, 3)
+    return np.polyval(np.polyder(coefficients), steps)
+
+
+def _record(path: Path, table: np.ndarray, curves: dict[str, list[float]]) -> None:
+    from bodies.library import reference_plan
+    from ecosystem.studies.hexapod.recording import record_trial
+    from ecosystem.studies.hexapod.walking import WalkSettings
+
+    record_trial(path, reference_plan("hexapod"), WalkSettings(), table, curves)
+
+
+def learn_command(args: argparse.Namespace, options: dict[str, Any]) -> int:
+    """``tol learn hexapod --brain ca --learner ga|coop-q``: the walking GA or coop-Q."""
+    from ecosystem.cli.errors import UserError
+
+    if args.body != "hexapod":
+        raise UserError(f"brain 'ca' drives the hexapod, not {args.body!r}")
+    if args.learner not in ("ga", "coop-q"):
+        raise UserError(f"brain 'ca' learns with ga or coop-q, not {args.learner!r}")
+    if args.rrd is not None:
+        writable_output(args.rrd, "--rrd")
+    namespace = argparse.Namespace(seed=args.seed, rrd=args.rrd, json=args.json)
+    if args.learner == "ga":
+        namespace.generations = int(options.pop("generations", 23))
+        namespace.population = int(options.pop("population", 50))
+        report = walking_ga(namespace, **options)
+    else:
+        namespace.episodes = int(options.pop("episodes", 300))
+        report = coop_q(namespace, **options)
+    print(json.dumps(report) if args.json else
+          "\n".join(f"{k:<22} {v}" for k, v in report.items() if not isinstance(v, list)))
+    return 0
+
+
+__all__ = ["add_arguments", "learn_command", "run"]
