@@ -4,7 +4,9 @@
            [--seeds 1 2 3 4 5] [--generations N] [--episodes 300]
 
 Writes ``benchmarks/results/hexapod_<part>.json`` (every run, and the median and interquartile
-range over the seeds) and the plots: ``hexapod_automaton_convergence.png``,
+range over the seeds) and the plots: ``hexapod_automaton_random.png`` and
+``hexapod_automaton_phase-locking.png`` (the GA from random tables, and from the phase-locking
+table),
 ``hexapod_ga_convergence.png`` (best and mean per generation, paper Fig. 4),
 ``hexapod_coop_q_odometer.png`` (Fig. 6) and ``hexapod_coop_q_gaits.png`` (Fig. 7: four 100-step
 gait diagrams of the first seed). Wall times include the load of other processes on the machine.
@@ -30,24 +32,36 @@ def spread(values: list[float]) -> dict[str, float]:
 
 
 def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
+    """The GA from random tables (the paper's protocol), and from the phase-locking table."""
+    from dataclasses import replace
+
+    from brains.ca_tables import phase_locking_table
     from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
     from ecosystem.studies.hexapod.gait_plot import plot_convergence
 
     settings = AutomatonSettings(generations=generations)
-    runs = [evolve_tripod(settings, seed) for seed in seeds]
-    plot_convergence(RESULTS / "hexapod_automaton_convergence.png",
-                     [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
-                     "selection fitness (eq. 1 + graded)", "pure automaton GA")
-    rows = [{"seed": r.seed, "best_selection_fitness": r.best_fitness,
-             "best_tripod_fitness": _eq1(r.best_table, settings),
-             "generation_reached": r.generation_reached, "evaluations": r.evaluations,
-             "wall_s": r.wall_s} for r in runs]
-    return {"settings": vars(settings), "runs": rows,
+    starts = {"random": settings, "phase-locking": replace(
+        settings, start_table=tuple(int(v) for v in phase_locking_table()))}
+    report: dict[str, Any] = {"settings": {k: v for k, v in vars(settings).items()
+                                           if k != "start_table"},
+                              "phase_locking_table_fitness": _eq1(None, settings)}
+    for name, chosen in starts.items():
+        runs = [evolve_tripod(chosen, seed) for seed in seeds]
+        plot_convergence(RESULTS / f"hexapod_automaton_{name}.png",
+                         [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
+                         "selection fitness (eq. 1 + graded)", f"pure automaton GA, {name} start")
+        rows = [{"seed": r.seed, "best_selection_fitness": r.best_fitness,
+                 "best_tripod_fitness": _eq1(r.best_table, settings),
+                 "generation_reached": r.generation_reached, "evaluations": r.evaluations,
+                 "wall_s": r.wall_s, "best_table": [int(v) for v in r.best_table]}
+                for r in runs]
+        report[name] = {
+            "runs": rows,
             "tripod_fitness": spread([r["best_tripod_fitness"] for r in rows]),
-            "selection_fitness": spread([r["best_selection_fitness"] for r in rows]),
             "generation_reached": spread([r["generation_reached"] for r in rows]),
             "wall_s_per_run": spread([r["wall_s"] for r in rows]),
-            "phase_locking_table_fitness": _eq1(None, settings)}
+        }
+    return report
 
 
 def _eq1(table: np.ndarray | None, settings: Any) -> float:
@@ -159,7 +173,13 @@ def main() -> None:
     RESULTS.mkdir(exist_ok=True)
     out = RESULTS / f"hexapod_{args.part.replace('-', '_')}.json"
     out.write_text(json.dumps(result, indent=1), encoding="utf-8")
-    print(json.dumps({k: v for k, v in result.items() if k != "runs"}, indent=1))
+    print(json.dumps(_without_runs(result), indent=1))
+
+
+def _without_runs(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _without_runs(v) for k, v in value.items() if k != "runs"}
+    return value
 
 
 if __name__ == "__main__":

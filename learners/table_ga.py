@@ -10,6 +10,9 @@ parents drawn uniformly from the best K, then mutated: every entry, with probabi
 Candidates are int64 arrays. ``x0`` and ``bounds`` follow the vector learners' calling
 convention: ``bounds = (zeros, full(n_values - 1))``, the same range for every entry.
 
+``start_from_x0`` (default False): the first generation is ``x0`` and P - 1 mutants of it
+(rate pm) instead of random tables: a search that refines a hand-designed table.
+
 ``reevaluate_elites`` (default False): in a deterministic simulation a kept table's fitness is
 known, so each later ask holds only the P - K children; on hardware (the paper re-ran its best
 K each generation, its feet wearing out) set it to ask all P. :attr:`TableGA.history` holds,
@@ -38,6 +41,7 @@ class TableGaOptions:
     keep: int = 15
     mutation_rate: float = 0.005
     reevaluate_elites: bool = False
+    start_from_x0: bool = False
 
     def __post_init__(self) -> None:
         require(self.population >= 2, NAME, f"population must be >= 2, got {self.population}")
@@ -66,6 +70,7 @@ class TableGA(AskTellLearner):
         self.options = parse_options(NAME, TableGaOptions, options)
         self._rng = check_rng(NAME, rng)
         self.size, self.n_values = _table_shape(x0, bounds)
+        self._x0 = TableGenome.from_array("ga", self.n_values, np.asarray(x0).reshape(-1))
         self._elites: list[tuple[TableGenome, float]] = []
         self.history: list[GenerationStats] = []
 
@@ -76,6 +81,10 @@ class TableGA(AskTellLearner):
 
     def _propose(self) -> list[TableGenome]:
         p, k = self.options.population, self.options.keep
+        if not self._elites and self.options.start_from_x0:
+            rate = self.options.mutation_rate
+            return [self._x0] + [mutate_table(self._x0, self._rng, rate=rate)
+                                 for _ in range(p - 1)]
         if not self._elites:
             return [self._random() for _ in range(p)]
         children = [self._child() for _ in range(p - k)]

@@ -1,12 +1,15 @@
 """``tol hexapod``: the hexapod experiments of paper 002 (Barfoot, Earon, D'Eleuterio 2006).
 
-    tol hexapod automaton [--seed 0] [--generations 150] [--json]
+    tol hexapod automaton [--seed 0] [--generations 150] [--start random|phase-locking] [--json]
     tol hexapod tripod    [--json]
     tol hexapod ga        [--seed 0] [--generations 23] [--population 50] [--rrd OUT] [--json]
     tol hexapod coop-q    [--seed 0] [--episodes 300] [--rrd OUT] [--json]
 
 ``automaton``: the pure automaton experiment (sec. 4): the GA (P 50, K 15, pm 0.005) on the
-fraction of the 4096 initial configurations that reach the tripod within 50 steps. ``tripod``:
+fraction of the 4096 initial configurations that reach the tripod within 50 steps
+(``tripod_fitness``; the GA selects on it plus its graded form, ``selection_fitness``, see
+:mod:`ecosystem.studies.hexapod.automaton`), from random tables or from the hand-designed
+phase-locking table (``--start phase-locking``). ``tripod``:
 the hand-designed tripod's forward travel in a 30-step trial. ``ga``: the GA on the simulated
 hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q-learning on it
 (sec. 7; 300 episodes of 10 steps). ``--rrd OUT`` records the best (learned) table's trial
@@ -32,6 +35,9 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     automaton = sub.add_parser("automaton", help="pure automaton experiment (sec. 4)")
     automaton.add_argument("--generations", type=positive_int, default=150,
                            help="GA generations (150)")
+    automaton.add_argument("--start", choices=("random", "phase-locking"), default="random",
+                           help="first generation: random tables (the paper) or the "
+                                "phase-locking table and its mutants")
     tripod = sub.add_parser("tripod", help="the hand-designed tripod's trial")
     ga = sub.add_parser("ga", help="GA on the simulated hexapod (sec. 5)")
     ga.add_argument("--generations", type=positive_int, default=23, help="generations (23)")
@@ -65,11 +71,20 @@ def run(args: argparse.Namespace) -> int:
 def automaton(args: argparse.Namespace) -> dict[str, Any]:
     from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
 
-    settings = AutomatonSettings(generations=args.generations)
+    from brains.ca_tables import phase_locking_table
+
+    start = tuple(int(v) for v in phase_locking_table()) if args.start != "random" else ()
+    settings = AutomatonSettings(generations=args.generations, start_table=start)
     with StderrProgress(settings.generations, head="automaton GA") as bar:
         result = evolve_tripod(settings, args.seed,
                                progress=lambda g, best: bar.show(g, best=f"{best:.4f}"))
-    return {"experiment": "automaton", "seed": args.seed, "best_fitness": result.best_fitness,
+    from brains.automaton import discretization
+    from ecosystem.studies.hexapod.automaton import tripod_fitness
+
+    disc = discretization(settings.discretization)
+    eq1 = float(tripod_fitness(result.best_table, disc, settings.steps)[0][0])
+    return {"experiment": "automaton", "seed": args.seed, "start": args.start,
+            "tripod_fitness": eq1, "selection_fitness": result.best_fitness,
             "generation_reached": result.generation_reached, "evaluations": result.evaluations,
             "wall_s": round(result.wall_s, 3), "best_per_generation": result.best_per_generation,
             "mean_per_generation": result.mean_per_generation,

@@ -15,6 +15,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+from scipy.spatial.transform import Rotation
+
 from brains.base import Controller
 from ecosystem.sim.episode import Simulation
 from ecosystem.sim.outcome import Outcome
@@ -22,8 +25,17 @@ from learners.online import OnlineLearner
 
 
 def forward_progress_m(outcome: Outcome) -> float:
-    """The window's forward (+x) travel of the base, metres."""
-    return float(outcome.terms["dx_m"])
+    """The window's travel of the base along the robot's own heading at the window's start
+    (its body x axis, projected on the ground), metres: what a treadmill's odometer measures,
+    whichever way a long life has turned the robot. 0 for a window without samples."""
+    positions = np.asarray(outcome.base_positions_m, dtype=float)
+    if len(positions) < 2:
+        return 0.0
+    heading = Rotation.from_quat(outcome.base_orientations_xyzw[0]).apply([1.0, 0.0, 0.0])[:2]
+    norm = float(np.linalg.norm(heading))
+    if norm < 1e-9:
+        return 0.0
+    return float(np.dot(positions[-1, :2] - positions[0, :2], heading / norm))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -52,7 +64,7 @@ def live_online(
     """Run ``learner`` in ``simulation`` until it is done (or ``max_windows``); windows run.
 
     ``controller_for`` turns a candidate into the window's controller; ``reward`` an outcome
-    into what the learner observes (default: forward progress, m); ``on_window`` sees every
+    into what the learner observes (default: progress along the robot's heading, m); ``on_window`` sees every
     window (recording, progress).
     """
     index = 0

@@ -79,3 +79,13 @@ def test_same_seed_same_run():
             ga.tell(batch, ones(batch))
         runs.append([g.best for g in ga.history] + list(ga.best.parameters))
     assert runs[0] == runs[1]
+
+
+def test_a_run_can_start_from_x0_and_its_mutants():
+    x0 = np.arange(40) % 4
+    ga = make_learner("ga", x0=x0, bounds=(np.zeros(40), np.full(40, 3)),
+                      rng=np.random.default_rng(0), population=10, keep=3, mutation_rate=0.05,
+                      start_from_x0=True)
+    first = ga.ask()
+    assert np.array_equal(first[0], x0)
+    assert all(np.mean(t != x0) < 0.3 for t in first[1:])

@@ -7,6 +7,15 @@ emerged after T = 50 synchronous updates. The best possible value with shared le
 is 1 - S^3 / S^6 = 0.984375: the S^3 left-right symmetric configurations stay symmetric under
 identical pair controllers and a tripod is not symmetric (the paper's phi_tripod reaches 0.984).
 
+Search: the GA (:class:`learners.table_ga.TableGA`) selects on eq. 1 plus the mean of the graded
+:func:`~ecosystem.studies.hexapod.tripod.tripod_score` (in [0, 2], and 2 exactly where every
+initial configuration reaches the tripod). Eq. 1 alone is 0 for every random table (the legs of
+a tripod set must agree at every step of a cycle: a random table almost never makes them), so
+a GA on it alone has nothing to climb; the graded part gives partial credit on the way. From
+random tables the GA still stays at eq. 1 = 0 (README); started from the hand-designed
+phase-locking table (:func:`brains.ca_tables.phase_locking_table`, eq. 1 = 0.19) it reaches
+the maximum, 0.984375.
+
 Speed: a table's whole transition map over the I configurations is computed once
 (:func:`transition_maps`, vectorized over the population), then every initial configuration is
 advanced T steps by integer gathers on configuration codes; only the last
@@ -37,6 +46,8 @@ class AutomatonSettings:
     generations: int = 150
     keep: int = 15
     mutation_rate: float = 0.005
+    start_table: tuple[int, ...] = ()
+    """A table the first generation starts from (x0 and its mutants); empty: random tables."""
 
 
 def encode(states: np.ndarray, disc: Discretization) -> np.ndarray:
@@ -108,10 +119,11 @@ def evolve_tripod(
     started = time.perf_counter()
     disc = discretization(settings.discretization)
     size = disc.table_size
+    start = np.asarray(settings.start_table or np.zeros(size), dtype=np.int64)
     learner = make_learner(
-        "ga", x0=np.zeros(size), bounds=(np.zeros(size), np.full(size, disc.n_outputs - 1)),
+        "ga", x0=start, bounds=(np.zeros(size), np.full(size, disc.n_outputs - 1)),
         rng=np.random.default_rng(seed), population=settings.population, keep=settings.keep,
-        mutation_rate=settings.mutation_rate,
+        mutation_rate=settings.mutation_rate, start_from_x0=bool(settings.start_table),
     )
     assert isinstance(learner, TableGA)
     for generation in range(settings.generations):
