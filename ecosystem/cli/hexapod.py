@@ -69,9 +69,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def automaton(args: argparse.Namespace) -> dict[str, Any]:
-    from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
-
     from brains.ca_tables import phase_locking_table
+    from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
 
     start = tuple(int(v) for v in phase_locking_table()) if args.start != "random" else ()
     settings = AutomatonSettings(generations=args.generations, start_table=start)

@@ -64,8 +64,8 @@ def live_online(
     """Run ``learner`` in ``simulation`` until it is done (or ``max_windows``); windows run.
 
     ``controller_for`` turns a candidate into the window's controller; ``reward`` an outcome
-    into what the learner observes (default: progress along the robot's heading, m); ``on_window`` sees every
-    window (recording, progress).
+    into what the learner observes (default: progress along the robot's heading, m);
+    ``on_window`` sees every window (recording, progress).
     """
     index = 0
     while not learner.done and (max_windows is None or index < max_windows):
