@@ -5,7 +5,10 @@ their fitness. Here the world is never reset: the robot runs each candidate for 
 its own life, continuing from wherever the previous window left it (as SPSA on the LocoKit robot,
 paper 000, and the newborns of an arena, paper 001). :class:`WindowLearning` is the learner's side
 of that loop, one window at a time: :meth:`~WindowLearning.next_candidate` says what the next
-window runs, :meth:`~WindowLearning.observe` reports what it earned.
+window runs, :meth:`~WindowLearning.observe` reports what it earned: it is a
+:class:`learners.online.OnlineLearner`, so :func:`ecosystem.life.online.live_online` drives it in
+one persistent :class:`~ecosystem.sim.episode.Simulation` (the arena drives it in its own
+many-robot world).
 
 The rules are the episodic infancy loop's (:mod:`ecosystem.life.infancy`): the born candidate
 (``initial``) runs first unless it is the learner's first candidate; a batch is told once all of
