@@ -88,15 +88,28 @@ def tripod() -> dict[str, Any]:
 def walking_ga(seeds: list[int], generations: int) -> dict[str, Any]:
     from bodies.library import reference_plan
     from ecosystem.studies.hexapod.gait_plot import plot_convergence
-    from ecosystem.studies.hexapod.walking import WalkSettings, evolve_walking, is_tripod_table
+    from ecosystem.studies.hexapod.walking import (
+        WalkSettings,
+        evolve_walking,
+        is_tripod_table,
+        tripod_likeness,
+    )
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
-    runs = [evolve_walking(plan, settings, seed, generations=generations) for seed in seeds]
+    runs = []
+    for seed in seeds:  # each seed's run is written as soon as it ends
+        runs.append(evolve_walking(plan, settings, seed, generations=generations))
+        partial = [{"seed": r.seed, "best_distance_m": r.best_distance_m,
+                    "best_per_generation": r.best_per_generation,
+                    "mean_per_generation": r.mean_per_generation,
+                    "best_table": [int(v) for v in r.best_table]} for r in runs]
+        (RESULTS / "hexapod_ga_partial.json").write_text(json.dumps(partial), encoding="utf-8")
     plot_convergence(RESULTS / "hexapod_ga_convergence.png",
                      [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
                      "forward distance in 30 steps (m)", "GA on the simulated hexapod")
     rows = [{"seed": r.seed, "best_distance_m": r.best_distance_m,
              "best_is_tripod": is_tripod_table(r.best_table, settings),
+             "best_tripod_likeness": tripod_likeness(r.best_table, settings),
              "evaluations": r.evaluations, "simulated_s": r.simulated_s, "wall_s": r.wall_s,
              "best_per_generation": r.best_per_generation,
              "mean_per_generation": r.mean_per_generation,
@@ -113,10 +126,12 @@ def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
     from ecosystem.cli.hexapod import _cubic_slope
     from ecosystem.studies.hexapod.gait_plot import plot_gait_diagrams, plot_odometer
     from ecosystem.studies.hexapod.walking import (
+        COOP_Q_START,
         WalkSettings,
         is_tripod_table,
         learn_coop_q,
         trial_distance,
+        tripod_likeness,
     )
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
@@ -135,6 +150,10 @@ def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
             "last_300_steps_m_per_step": float((odometer[-1] - odometer[-1 - last]) / last),
             "learned_distance_m": trial_distance(plan, r.learned_table, settings),
             "learned_is_tripod": is_tripod_table(r.learned_table, settings),
+            "learned_is_tripod_from_episode_start": is_tripod_table(
+                r.learned_table, settings, COOP_Q_START),
+            "learned_tripod_likeness": tripod_likeness(r.learned_table, settings),
+            "learned_table": [int(v) for v in r.learned_table],
             "learning_steps": len(odometer), "windows": r.windows,
             "simulated_s": r.simulated_s, "wall_s": r.wall_s,
             "odometer_every_10_m": [float(v) for v in odometer[::10]],

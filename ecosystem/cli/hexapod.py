@@ -12,7 +12,9 @@ fraction of the 4096 initial configurations that reach the tripod within 50 step
 phase-locking table (``--start phase-locking``). ``tripod``:
 the hand-designed tripod's forward travel in a 30-step trial. ``ga``: the GA on the simulated
 hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q-learning on it
-(sec. 7; 300 episodes of 10 steps). ``--rrd OUT`` records the best (learned) table's trial
+(sec. 7; 300 episodes of 10 steps). ``--json``: the numbers, ``curve`` (the GA's best
+distance per generation; coop-Q's odometer per learning step, m) and ``best_table`` (the best
+or the learned table, a list usable as ``tol simulate hexapod --brain ca --params``). ``--rrd OUT`` records the best (learned) table's trial
 with its gait diagram. ``tol learn hexapod --brain ca --learner ga|coop-q`` runs the last two.
 """
 
@@ -118,7 +120,8 @@ def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     return {"experiment": "ga", "seed": args.seed, "best_distance_m": result.best_distance_m,
             "best_is_tripod": is_tripod_table(result.best_table, settings),
             "evaluations": result.evaluations, "simulated_s": result.simulated_s,
-            "wall_s": round(result.wall_s, 3), "best_per_generation": result.best_per_generation,
+            "wall_s": round(result.wall_s, 3), "curve": result.best_per_generation,
+            "best_per_generation": result.best_per_generation,
             "mean_per_generation": result.mean_per_generation,
             "best_table": [int(v) for v in result.best_table]}
 

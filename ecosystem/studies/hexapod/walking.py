@@ -29,7 +29,7 @@ from brains.ca import CaBrain
 from ecosystem.life.online import LivedWindow, live_online
 from ecosystem.sim.episode import EpisodeSettings, Simulation, run_episode
 from ecosystem.sim.world import World
-from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle
+from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle, tripod_score
 from learners import make_learner
 from learners.coop_q import CoopQLearner, CoopQProblem, make_coop_q
 from learners.table_ga import TableGA
@@ -66,14 +66,27 @@ def trial_distance(plan: BodyPlan, table: np.ndarray, settings: WalkSettings,
     return float(outcome.terms["dx_m"]) if outcome.reason == "ok" else 0.0
 
 
-def is_tripod_table(table: np.ndarray, settings: WalkSettings) -> bool:
-    """Whether the automaton of ``table`` is in the tripod gait at the end of a trial."""
+def _final_window(table: np.ndarray, settings: WalkSettings, start: str) -> np.ndarray:
     from brains.automaton import run_automaton
 
     disc = discretization("binary")
-    history = run_automaton(np.asarray(table), settings.brain().initial,
+    history = run_automaton(np.asarray(table), settings.brain(start).initial,
                             settings.steps + max_period(disc), disc)
-    return bool(tripod_on_cycle(history[settings.steps - 1:], disc))
+    return history[settings.steps - 1:]
+
+
+def is_tripod_table(table: np.ndarray, settings: WalkSettings, start: str = "") -> bool:
+    """Whether the automaton of ``table`` is in the tripod gait at the end of a trial from
+    ``start`` (default: the trial's stance)."""
+    disc = discretization("binary")
+    return bool(tripod_on_cycle(_final_window(table, settings, start), disc))
+
+
+def tripod_likeness(table: np.ndarray, settings: WalkSettings, start: str = "") -> float:
+    """:func:`~ecosystem.studies.hexapod.tripod.tripod_score` of the gait at the end of a
+    trial: 1 for a tripod, less the further the gait is from one."""
+    disc = discretization("binary")
+    return float(tripod_score(_final_window(table, settings, start), disc))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -199,4 +212,5 @@ __all__ = [
     "is_tripod_table",
     "learn_coop_q",
     "trial_distance",
+    "tripod_likeness",
 ]
