@@ -15,7 +15,8 @@ hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q
 (sec. 7; 300 episodes of 10 steps). ``--json``: the numbers, ``curve`` (the GA's best
 distance per generation; coop-Q's odometer per learning step, m) and ``best_table`` (the best
 or the learned table, a list usable as ``tol simulate hexapod --brain ca --params``).
-``--rrd OUT`` records the best (learned) table's trial with its gait diagram. ``tol learn hexapod --brain ca --learner ga|coop-q`` runs the last two.
+``--rrd OUT`` records the best (learned) table's trial with its gait diagram.
+``tol learn hexapod --brain ca --learner ga|coop-q`` runs the last two.
 """
 
 from __future__ import annotations
