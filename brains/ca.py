@@ -30,7 +30,6 @@ import numpy as np
 from bodies.hexapod import HEXAPOD_LEGS
 from bodies.plan import BodyPlan
 from brains.automaton import (
-    AutomatonError,
     Discretization,
     check_table,
     discretization,
@@ -237,8 +236,6 @@ def make_ca_brain(plan: BodyPlan, **options: object) -> CaBrain:
         return CaBrain(**options)  # type: ignore[arg-type]
     except TypeError as error:
         raise BrainError(f"brain 'ca': bad options {sorted(options)}: {error}") from None
-    except AutomatonError:
-        raise
 
 
 __all__ = ["DEFAULT_INITIAL", "CaBrain", "CaController", "ZoneMoves", "make_ca_brain"]

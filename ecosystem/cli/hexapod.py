@@ -159,9 +159,12 @@ def coop_q(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
 
 
 def _cubic_slope(steps: np.ndarray, odometer: np.ndarray) -> np.ndarray:
-    """The derivative of a cubic fitted to the odometer (paper Fig. 6, middle), m per step."""
-    coefficients = np.polyfit(steps, odometer, 3)
-    return np.polyval(np.polyder(coefficients), steps)
+    """The derivative of a cubic fitted to the odometer (paper Fig. 6, middle), m per step
+    (a lower degree for fewer than 4 steps)."""
+    from numpy.polynomial import Polynomial
+
+    fit = Polynomial.fit(steps, odometer, deg=min(3, len(steps) - 1))
+    return np.asarray(fit.deriv()(steps), dtype=float)
 
 
 def _record(path: Path, table: np.ndarray, curves: dict[str, list[float]]) -> None:
