@@ -24,7 +24,8 @@ connectors; all joints bend in the vertical plane, the organism lying flat):
 * **H-n**: a two-module cross-bar with a left and a right leg at each end (4 extremities).
 
 Bodies that are not trees of modules are built as plans: the LocoKit quadruped
-(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs). To add a reference body, add a
+(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs) and the biped of paper 003
+(:func:`bodies.biped.biped_plan`, after PKU-HR3). To add a reference body, add a
 :class:`ReferenceBody` to ``_BUILT_IN`` (one entry).
 """
 
@@ -34,6 +35,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+from bodies.biped import biped_plan
 from bodies.develop import DevelopLimits, develop
 from bodies.errors import BodyError
 from bodies.locokit import quadruped_plan
@@ -176,6 +178,9 @@ _BUILT_IN: tuple[ReferenceBody, ...] = (
     ReferenceBody(name="locokit-quadruped", family="locokit", make_plan=quadruped_plan,
                   description=("LocoKit quadruped (paper 000 Fig. 2): 4 four-bar legs, 8 "
                                "continuously rotating actuators in the body, 4 loop constraints")),
+    ReferenceBody(name="biped", family="biped", make_plan=biped_plan,
+                  description=("biped after PKU-HR3 (paper 003): 56 cm, 3.51 kg, per leg 3 hip, "
+                               "1 knee and 2 ankle joints, a torso joint; 13 servos")),
 )
 
 REFERENCE_BODIES: dict[str, ReferenceBody] = {body.name: body for body in _BUILT_IN}

@@ -21,6 +21,9 @@ name            spec                                         options (see each m
 ``cppn-cpg``    :class:`CppnBrain` around ``CpgSpec``        cpg options, cppn_config
 ``cppn-spline`` :class:`CppnBrain` around ``SplineSpec``     spline options, cppn_config
 ``hyperneat``   :class:`CppnBrain` around ``SubstrateSpec``  omega_rad_s, cppn_config
+``walking-      :class:`brains.walking_engine.               step_length_m, sub_action_s,
+engine``        WalkingEngineSpec` (the biped only)          double_support, sway_gain,
+                                                             crouch_s, start_steps
 ==============  ===========================================  =================================
 
 Parameters are named ``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
@@ -55,6 +58,7 @@ from brains.sine import SineSpec
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
 from brains.topology import DEFAULT_COUPLING_RANGE, BrainTopology
+from brains.walking_engine import WalkingEngineSpec
 
 BRAIN_NAMES: tuple[str, ...] = (
     "cpg",
@@ -64,6 +68,7 @@ BRAIN_NAMES: tuple[str, ...] = (
     "cppn-cpg",
     "cppn-spline",
     "hyperneat",
+    "walking-engine",
 )
 
 _DIRECT: dict[str, type] = {
@@ -74,8 +79,9 @@ _DIRECT: dict[str, type] = {
     "cppn-cpg": CpgSpec,
     "cppn-spline": SplineSpec,
     "hyperneat": SubstrateSpec,
+    "walking-engine": WalkingEngineSpec,
 }
-_INTERNAL_FIELDS = frozenset({"topology", "brain_name"})
+_INTERNAL_FIELDS = frozenset({"topology", "brain_name", "plan"})
 
 
 def brain_options(name: str) -> tuple[str, ...]:
@@ -98,6 +104,8 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
         raise BrainError(
             f"brain {name!r} has no option {unknown[0]!r}; options: {', '.join(allowed)}"
         )
+    if name == "walking-engine":
+        return _walking_engine(plan, options)
     coupling_range = int(options.pop("coupling_range", DEFAULT_COUPLING_RANGE))
     cppn_config = options.pop("cppn_config", None)
     topology = BrainTopology.from_plan(plan, coupling_range=coupling_range)
@@ -109,6 +117,15 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
     if name in CPPN_BRAIN_NAMES:
         return make_cppn_brain(name, direct, cppn_config)
     brain: Brain = direct
+    return brain
+
+
+def _walking_engine(plan: BodyPlan, options: dict[str, Any]) -> Brain:
+    try:
+        engine = WalkingEngineSpec(plan=plan, **options)
+    except TypeError as error:
+        raise BrainError(f"brain 'walking-engine': bad options {options}: {error}") from error
+    brain: Brain = engine
     return brain
 
 
@@ -150,6 +167,7 @@ __all__ = [
     "SineSpec",
     "SplineSpec",
     "SubstrateSpec",
+    "WalkingEngineSpec",
     "brain_options",
     "check_parameters",
     "make_brain",

@@ -1,0 +1,114 @@
+"""Kinematics of the biped (:mod:`bodies.biped`): the leg's analytic inverse kinematics, forward
+kinematics of any plan, and the whole body's centre of mass in a pose.
+
+Leg IK. The hip's three axes (yaw z, roll x, pitch y) meet in the hip point, the ankle's two
+(pitch y, roll x) in the ankle point, so the leg solves in closed form for an ankle position
+``d`` relative to the hip (pelvis frame, m) and a foot yaw ``psi`` with the sole parallel to
+the pelvis: the hip yaw is ``psi``; in the un-yawed frame the hip roll ``atan2(d_y, -d_z)``
+turns the leg plane onto the ankle; in that plane the knee is the triangle's angle
+``acos((D^2 - L1^2 - L2^2) / (2 L1 L2))`` (``D = |d|``, thigh ``L1``, shank ``L2``; the knee
+bends forward, positive), the hip pitch ``atan2(-d_x, h) - atan2(L2 sin q_k, L1 + L2 cos q_k)``
+(``h`` the distance in the rolled plane); the ankle undoes both so the sole stays flat:
+``ankle_pitch = -(hip_pitch + knee)``, ``ankle_roll = -hip_roll``. Positive rotations follow the
+right hand about the plan's axes (+x roll, +y pitch, +z yaw), as PyBullet turns the joints.
+An out-of-reach ankle is pulled back along ``d`` to ``reach_fraction`` of the straight leg.
+
+Forward kinematics uses the plan itself (product of exponentials over its joint axes and anchors
+at the development pose), so the IK is tested against the body PyBullet builds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bodies.biped import DEFAULT_DESIGN, BipedDesign
+from bodies.plan import BodyPlan
+
+
+@dataclass(frozen=True, kw_only=True)
+class LegGeometry:
+    """Thigh and shank lengths (m) of a leg, and how far it may stretch (fraction of both)."""
+
+    thigh_m: float
+    shank_m: float
+    reach_fraction: float = 0.995
+
+    @classmethod
+    def of(cls, design: BipedDesign = DEFAULT_DESIGN) -> LegGeometry:
+        return cls(thigh_m=design.thigh_m, shank_m=design.shank_m)
+
+    @property
+    def reach_m(self) -> float:
+        return self.reach_fraction * (self.thigh_m + self.shank_m)
+
+
+def rotation(axis: np.ndarray, angle_rad: float) -> np.ndarray:
+    """Rotation matrix of ``angle_rad`` about the unit ``axis`` (Rodrigues)."""
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    return np.eye(3) + math.sin(angle_rad) * k + (1.0 - math.cos(angle_rad)) * (k @ k)
+
+
+def leg_ik(leg: LegGeometry, ankle_from_hip_m: np.ndarray, yaw_rad: float = 0.0) -> np.ndarray:
+    """The six leg angles (rad; hip yaw, roll, pitch, knee, ankle pitch, roll) that put the ankle
+    at ``ankle_from_hip_m`` (pelvis frame) with the sole flat and turned by ``yaw_rad``."""
+    d = rotation(np.array([0.0, 0.0, 1.0]), -yaw_rad) @ np.asarray(ankle_from_hip_m, dtype=float)
+    length = float(np.linalg.norm(d))
+    if length > leg.reach_m:
+        d = d * (leg.reach_m / length)
+        length = leg.reach_m
+    roll = math.atan2(d[1], -d[2])
+    h = math.hypot(d[1], d[2])
+    l1, l2 = leg.thigh_m, leg.shank_m
+    cos_knee = (length * length - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    knee = math.acos(max(-1.0, min(1.0, cos_knee)))
+    pitch = math.atan2(-d[0], h) - math.atan2(l2 * math.sin(knee), l1 + l2 * math.cos(knee))
+    return np.array([yaw_rad, roll, pitch, knee, -(pitch + knee), -roll])
+
+
+def leg_fk(leg: LegGeometry, angles_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ankle position relative to the hip, foot rotation) of six leg angles (pelvis frame)."""
+    yaw, roll, pitch, knee, ankle_pitch, ankle_roll = (float(a) for a in angles_rad)
+    ex, ey, ez = np.eye(3)
+    hip = rotation(ez, yaw) @ rotation(ex, roll) @ rotation(ey, pitch)
+    shank = hip @ rotation(ey, knee)
+    ankle = hip @ np.array([0.0, 0.0, -leg.thigh_m]) + shank @ np.array([0.0, 0.0, -leg.shank_m])
+    foot = shank @ rotation(ey, ankle_pitch) @ rotation(ex, ankle_roll)
+    return ankle, foot
+
+
+def link_motions(plan: BodyPlan, angles_rad: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Per link the rigid motion ``(R, t)`` from the development pose (base fixed) for the
+    joint angles ``angles_rad`` (one per active joint; passive and fixed joints stay at 0)."""
+    by_joint = {j.index: 0.0 for j in plan.joints}
+    for joint, angle in zip(plan.active_joints, np.asarray(angles_rad, dtype=float), strict=True):
+        by_joint[joint.index] = float(angle)
+    motions: list[tuple[np.ndarray, np.ndarray]] = [(np.eye(3), np.zeros(3))]
+    for joint in plan.joints:
+        parent_r, parent_t = motions[joint.parent_link]
+        turn = rotation(np.asarray(joint.axis, dtype=float), by_joint[joint.index])
+        anchor = np.asarray(joint.position_m, dtype=float)
+        motions.append((parent_r @ turn, parent_r @ (anchor - turn @ anchor) + parent_t))
+    return motions
+
+
+def centre_of_mass_in_pose(plan: BodyPlan, angles_rad: np.ndarray) -> np.ndarray:
+    """The whole body's centre of mass (m) for joint angles ``angles_rad``, base fixed."""
+    total, weighted = 0.0, np.zeros(3)
+    for link, (r, t) in zip(plan.links, link_motions(plan, angles_rad), strict=True):
+        weighted += link.mass_kg * (r @ np.asarray(link.com_m, dtype=float) + t)
+        total += link.mass_kg
+    return weighted / total
+
+
+__all__ = [
+    "LegGeometry",
+    "centre_of_mass_in_pose",
+    "leg_fk",
+    "leg_ik",
+    "link_motions",
+    "rotation",
+]
