@@ -93,7 +93,18 @@ def episode_seconds(text: str) -> float:
     return value
 
 
+def add_fitness_argument(parser: argparse.ArgumentParser) -> None:
+    """``--fitness NAME``: the episode's fitness function (``speed``, default, or ``walk``)."""
+    from ecosystem.sim.fitness import FITNESS_FUNCTIONS
+
+    parser.add_argument(
+        "--fitness", default="speed", choices=sorted(FITNESS_FUNCTIONS),
+        help="fitness: speed (cm/s, paper 001) or walk (speed and stability, paper 003); speed",
+    )
+
+
 __all__ = [
+    "add_fitness_argument",
     "MAX_COUNT",
     "MAX_EPISODE_S",
     "MAX_WORKERS",
@@ -106,3 +117,4 @@ __all__ = [
     "seed",
     "worker_count",
 ]
+

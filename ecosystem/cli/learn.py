@@ -2,7 +2,7 @@
 
     tol learn BODY --brain B --learner L --evaluations N --seconds T --seed S
               [--workers K] [--executor local|dask] [--scheduler ADDR]
-              [--x0 FILE] [--option KEY=VALUE ...] [--rrd OUT] [--json]
+              [--x0 FILE] [--option KEY=VALUE ...] [--fitness speed|walk] [--rrd OUT] [--json]
 
 BODY is a reference body name (``tol bodies``) or a body genome JSON file. A progress bar
 (evaluations, best fitness, ETA) goes to stderr; stdout gets a summary, or with ``--json`` one
@@ -23,7 +23,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import episode_seconds, positive_int, seed, worker_count
+from ecosystem.cli.arguments import (
+    add_fitness_argument,
+    episode_seconds,
+    positive_int,
+    seed,
+    worker_count,
+)
 from ecosystem.cli.bodies import resolve_body
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.outputs import writable_output
@@ -78,6 +84,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         metavar="KEY=VALUE",
         help="learner option (repeatable); VALUE is JSON or a string",
     )
+    add_fitness_argument(parser)
     parser.add_argument(
         "--rrd", metavar="OUT", type=Path, default=None, help="write a Rerun recording here"
     )
@@ -97,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     announce_work("learn", episodes=args.evaluations, episode_s=args.seconds)
     plan = resolve_body(args.body)
     brain = make_named_brain(args.brain, plan)
-    x0 = read_x0(args.x0) if args.x0 is not None else None
+    x0 = read_x0(args.x0, tuple(brain.parameter_names())) if args.x0 is not None else None
     if x0 is not None:
         check_within_bounds(brain, x0, f"--x0 {args.x0}")
     setup = prepare_infancy(
@@ -108,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         options=parse_options(args.option),
         evaluations=args.evaluations,
     )
-    episode = EpisodeSettings(seconds=args.seconds)
+    episode = EpisodeSettings(seconds=args.seconds, fitness=args.fitness)
     executor_context = open_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
     with executor_context as executor, _ProgressBar(args.evaluations) as bar:
         result = learn(
@@ -140,9 +147,10 @@ def make_named_brain(name: str, plan: BodyPlan) -> Brain:
     return make_brain(name, plan)
 
 
-def read_x0(path: Path) -> np.ndarray:
-    """Initial parameters from a JSON list, or an object with ``best_parameters``/``parameters``."""
-    return read_parameter_vector(path, "--x0")
+def read_x0(path: Path, names: tuple[str, ...] | None = None) -> np.ndarray:
+    """Initial parameters from a JSON list, an object with ``best_parameters``/``parameters``,
+    or an object of named values (``names``, e.g. a walking pattern)."""
+    return read_parameter_vector(path, "--x0", names)
 
 
 def parse_options(pairs: list[str]) -> dict[str, Any]:

@@ -59,17 +59,24 @@ def read_json(path: Path, option: str) -> Any:
         raise UserError(f"{option} {path}: not valid JSON ({error})") from None
 
 
-def read_parameter_vector(path: Path, option: str) -> np.ndarray:
+def read_parameter_vector(
+    path: Path, option: str, names: tuple[str, ...] | None = None
+) -> np.ndarray:
     """A finite float vector from a JSON list, or from an object's ``parameters`` or
-    ``best_parameters`` (so ``tol learn --json`` output can be passed back in)."""
+    ``best_parameters`` (so ``tol learn --json`` output can be passed back in), or, given the
+    brain's parameter ``names``, from an object with one value per name (a walking pattern:
+    ``{"n_step_ph": 58, "h_COM": 0.285, ...}``); a missing or unknown name is refused."""
     data = read_json(path, option)
     if isinstance(data, dict):
         key = next((k for k in ("parameters", "best_parameters") if k in data), None)
-        if key is None:
+        if key is None and names is not None:
+            data = _by_name(data, names, f"{option} {path}")
+        elif key is None:
             raise UserError(
                 f"{option} {path}: an object needs a 'best_parameters' or 'parameters' key"
             )
-        data = data[key]
+        else:
+            data = data[key]
     if not isinstance(data, list) or not all(
         isinstance(v, int | float) and not isinstance(v, bool) for v in data
     ):
@@ -78,6 +85,18 @@ def read_parameter_vector(path: Path, option: str) -> np.ndarray:
     if not np.all(np.isfinite(vector)):
         raise UserError(f"{option} {path}: parameters must be finite numbers")
     return vector
+
+
+def _by_name(data: dict[str, Any], names: tuple[str, ...], label: str) -> list[Any]:
+    """The values of ``data`` in the order of ``names``; UserError naming a missing or unknown
+    name."""
+    missing = [name for name in names if name not in data]
+    if missing:
+        raise UserError(f"{label}: missing {missing[0]!r} (needs {', '.join(names)})")
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise UserError(f"{label}: unknown key {unknown[0]!r} (expected {', '.join(names)})")
+    return [data[name] for name in names]
 
 
 def check_within_bounds(brain: Brain, vector: np.ndarray, label: str) -> None:

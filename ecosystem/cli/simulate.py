@@ -1,14 +1,17 @@
 """``tol simulate``: one body, one brain, one episode.
 
-    tol simulate BODY --brain cpg|hopf|sine|spline|cppn-cpg|cppn-spline|hyperneat
-                 --seconds T --seed S [--params FILE] [--rrd OUT.rrd] [--json]
+    tol simulate BODY --brain cpg|hopf|sine|spline|cppn-cpg|cppn-spline|hyperneat|walking-engine
+                 --seconds T --seed S [--params FILE] [--fitness speed|walk] [--rrd OUT.rrd]
+                 [--json]
 
 BODY is a reference body name (``tol bodies``), a body genome JSON file, or ``-`` (stdin).
 Without ``--params`` the brain is born with a random genome (:meth:`brains.base.Brain.random_genome`
 with ``rng = numpy.random.default_rng(S)``: a direct brain's ``initial_parameters(rng)``, a CPPN
 brain's random CPPN).
 ``--params FILE`` is a JSON list of floats (or an object with ``parameters`` or
-``best_parameters``, as ``tol learn --json`` prints), or a CPPN genome JSON for a CPPN brain; the
+``best_parameters``, as ``tol learn --json`` prints; or an object with one value per parameter
+name, such as a walking pattern ``{"n_step_ph": 58, "h_COM": 0.285, "h_foot": 0.032,
+"w_feet": 0.038}``), or a CPPN genome JSON for a CPPN brain; the
 brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length, or with a
 value outside the brain's bounds (which the brain would clip silently), exits with code 2 and one
 line. ``--seconds`` is in (0, 3600]; ``--rrd`` is checked writable before the episode runs.
@@ -29,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import episode_seconds, seed
+from ecosystem.cli.arguments import add_fitness_argument, episode_seconds, seed
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.parameters import check_within_bounds, read_json, read_parameter_vector
@@ -38,7 +41,7 @@ if TYPE_CHECKING:
     from brains.base import Brain, Candidate, Controller
     from ecosystem.life.infancy_json import JsonValue
 
-BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat"
+BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat, walking-engine"
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -55,6 +58,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         "--params", type=Path, default=None,
         help="JSON list of brain parameters, or a CPPN genome JSON for cppn brains",
     )
+    add_fitness_argument(parser)
     parser.add_argument("--rrd", type=Path, default=None, help="write a Rerun recording here")
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
@@ -85,7 +89,7 @@ def _simulate(args: argparse.Namespace, plan: Any, controller: Any, brain_genome
     """Run the episode (recording it when ``--rrd`` is given); the Outcome."""
     from ecosystem.sim.episode import EpisodeSettings, recording_settings, run_episode
 
-    settings = EpisodeSettings(seconds=args.seconds)
+    settings = EpisodeSettings(seconds=args.seconds, fitness=args.fitness)
     if args.rrd is None:
         return run_episode(plan, controller, settings)
     from ecosystem.runs.recorder import RerunRecorder
@@ -111,7 +115,7 @@ def make_controller(
     if params is None:
         candidate = brain.born_candidate(brain.random_genome(rng))
     else:
-        candidate = read_candidate(params)
+        candidate = read_candidate(params, tuple(brain.parameter_names()))
         if isinstance(candidate, np.ndarray):
             check_within_bounds(brain, candidate, f"--params {params}")
     try:
@@ -121,9 +125,10 @@ def make_controller(
     return controller, candidate_to_json(candidate)
 
 
-def read_candidate(path: Path) -> Candidate:
+def read_candidate(path: Path, names: tuple[str, ...] | None = None) -> Candidate:
     """A CPPN genome (bare, or wrapped as ``{"kind": "cppn", "cppn": {...}}``) or else a
-    parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`) from ``path``."""
+    parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`, by ``names``
+    when the file is an object of named values) from ``path``."""
     from genome.cppn import CPPN_SCHEMA, CppnGenome
 
     data = read_json(path, "--params")
@@ -131,7 +136,7 @@ def read_candidate(path: Path) -> Candidate:
         data = data.get("cppn")
     if isinstance(data, dict) and data.get("schema") == CPPN_SCHEMA:
         return CppnGenome.from_dict(data, source=str(path))
-    return read_parameter_vector(path, "--params")
+    return read_parameter_vector(path, "--params", names)
 
 
 def body_genome_data(spec: str) -> Any:

@@ -6,7 +6,9 @@ default). Before an episode the body *settles* for ``settle_s`` with all servos 
 fitness counts from the end of settling. At every control step the loop reads the joint angles
 and velocities (one ``getJointStates`` call, passive joints included), checks them, asks the
 controller for targets and sends them in one ``setJointMotorControlArray`` call; the base pose
-is read only when it is checked or sampled.
+is read only when it is checked or sampled, or at every control step for a fitness that needs
+the base's tilt (``"walk"``: its tilt series does not depend on ``sample_hz``, so recording an
+episode leaves its fitness unchanged).
 
 Sampling. The Outcome holds the state every ``1 / sample_hz`` seconds (``sample_hz`` divides the
 control rate), starting at t = 0 (end of settling) and always including the final state:
@@ -43,9 +45,17 @@ from bodies.plan import BodyPlan
 from brains.base import Controller, Sensors
 from ecosystem.sim.build import DEFAULT_POSITION_GAIN, BuiltBody, build_body
 from ecosystem.sim.errors import SimError
-from ecosystem.sim.fitness import NAN, OK, check_fitness_name, evaluate, invalid_reason
+from ecosystem.sim.fitness import (
+    NAN,
+    NEEDS_TILT,
+    OK,
+    check_fitness_name,
+    evaluate,
+    invalid_reason,
+)
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
+from ecosystem.sim.walk_fitness import WalkSettings, tilt_angles
 from ecosystem.sim.world import World, WorldSettings
 
 CHECK_HZ = 10.0
@@ -60,7 +70,8 @@ class EpisodeSettings:
     * ``timestep_s``: physics step (s). ``steps_per_control``: physics steps per control step.
     * ``settle_s``: time the body rests with servos at zero before the controller starts (s).
     * ``sample_hz``: trajectory sampling rate (Hz), a divisor of the control rate.
-    * ``fitness``: name in :data:`ecosystem.sim.fitness.FITNESS_FUNCTIONS` (``"speed"``, cm/s).
+    * ``fitness``: name in :data:`ecosystem.sim.fitness.FITNESS_FUNCTIONS` (``"speed"``, cm/s;
+      ``"walk"``, paper 003's speed and stability, with its settings in ``walk``).
     * ``locked_joints``: active-joint indices held at their start angle (actuator failure).
     * ``position_gain``: servo gain; commanded joint speed = gain * angle error / timestep,
       clamped to the servo's max speed (0.1 at 1/240 s is a 42 ms time constant).
@@ -83,6 +94,7 @@ class EpisodeSettings:
     flung_speed_m_s: float = 5.0
     flung_height_m: float = 2.0
     exploding_joint_speed_rad_s: float = 100.0
+    walk: WalkSettings = field(default_factory=WalkSettings)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.seconds) and self.seconds >= 0.0):
@@ -160,6 +172,8 @@ class _Samples:
         self.angles = np.empty((n, n_joints))
         self.targets = np.empty((n, n_joints))
         self.links = np.empty((n, n_links, 7)) if with_links else None
+        self.control_poses: list[tuple[Any, Any]] = []
+        """The base pose at every control step (only for fitness functions that need it)."""
 
     def add(
         self, t: float, pose: tuple[Any, Any], angles: np.ndarray, targets: np.ndarray
@@ -260,6 +274,8 @@ class Simulation:
         pose = get_base(body, physicsClientId=client)
         last_x, last_y, last_z = pose[0]
         reason, i = OK, 0
+        every_pose = s.fitness in NEEDS_TILT
+        poses = samples.control_poses
         for i in range(n_control + 1):
             if read:
                 states = get_states(body, read, physicsClientId=client)
@@ -274,8 +290,10 @@ class Simulation:
                 angle_list, velocity_list = angle_list[:n_joints], velocity_list[:n_joints]
             last = i == n_control  # the final state is always sampled and checked
             sample, check = last or i % per_sample == 0, last or i % per_check == 0
-            if sample or check:
+            if sample or check or every_pose:
                 pose = get_base(body, physicsClientId=client)
+                if every_pose:
+                    poses.append(pose)
             if check:
                 x, y, z = pose[0]
                 travel = math.hypot(x - last_x, y - last_y, z - last_z)
@@ -374,7 +392,9 @@ class Simulation:
         seconds = n_done * self.settings.control_period_s
         positions = samples.positions[:n]
         duration = float(samples.times[n - 1]) if n and reason != OK else seconds
-        fitness, terms = evaluate(self.settings.fitness, positions, duration, reason)
+        tilts, heights = self._tilt_series(samples.control_poses)
+        fitness, terms = evaluate(self.settings.fitness, positions, duration, reason,
+                                  tilts_rad=tilts, heights_m=heights, walk=self.settings.walk)
         return Outcome(
             fitness=fitness,
             terms=terms,
@@ -388,6 +408,13 @@ class Simulation:
             wall_s=wall_s,
             joint_names=tuple(j.name for j in self.plan.active_joints),
         )
+
+    def _tilt_series(self, poses: list[tuple[Any, Any]]) -> tuple[np.ndarray, np.ndarray]:
+        """(tilt angles (n, 3), base heights (n,)) of the base poses read at control steps."""
+        if not poses:
+            return np.zeros((0, 3)), np.zeros(0)
+        quats = self._base_frame_orientations(np.array([pose[1] for pose in poses]))
+        return tilt_angles(quats), np.array([pose[0][2] for pose in poses])
 
     def close(self) -> None:
         """Close the world if this Simulation created it (a borrowed world stays open)."""

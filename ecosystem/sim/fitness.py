@@ -3,7 +3,8 @@
 The default fitness is the speed of paper 001 (RoboGen/YaMoR experiments):
 ``R = 100 * sqrt(dx^2 + dy^2) / dt`` in cm/s, where ``dx``, ``dy`` are the planar displacement (m)
 of the base between the start of the episode (after settling) and its end, and ``dt`` the
-evaluation time (s).
+evaluation time (s). Fitness ``"walk"`` is paper 003's speed and stability
+(:mod:`ecosystem.sim.walk_fitness`); its terms join the speed terms.
 
 An episode is *invalid* when the physics left the plausible: a NaN anywhere (``"nan"``), the base
 faster than a robot of this kind can move or flying high (``"flung"``), or a joint spinning faster
@@ -19,6 +20,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 from ecosystem.sim.errors import SimError
+from ecosystem.sim.walk_fitness import WalkSettings, walk_fitness, walk_terms
 
 OK = "ok"
 NAN = "nan"
@@ -49,8 +51,14 @@ def speed_fitness(terms: Mapping[str, float]) -> float:
     return float(terms["speed_cm_s"])
 
 
-FITNESS_FUNCTIONS: dict[str, Callable[[Mapping[str, float]], float]] = {"speed": speed_fitness}
-"""Fitness name -> function of the terms (all computed by :func:`speed_terms`)."""
+FITNESS_FUNCTIONS: dict[str, Callable[[Mapping[str, float]], float]] = {
+    "speed": speed_fitness,
+    "walk": walk_fitness,
+}
+"""Fitness name -> function of the terms (:func:`speed_terms`, and for ``"walk"``
+:func:`~ecosystem.sim.walk_fitness.walk_terms`)."""
+NEEDS_TILT = frozenset({"walk"})
+"""Fitness functions that need the base's tilt at every control step."""
 
 
 def check_fitness_name(name: str) -> None:
@@ -61,11 +69,25 @@ def check_fitness_name(name: str) -> None:
 
 
 def evaluate(
-    name: str, base_positions_m: np.ndarray, duration_s: float, reason: str
+    name: str,
+    base_positions_m: np.ndarray,
+    duration_s: float,
+    reason: str,
+    *,
+    tilts_rad: np.ndarray | None = None,
+    heights_m: np.ndarray | None = None,
+    walk: WalkSettings | None = None,
 ) -> tuple[float, dict[str, float]]:
-    """(fitness, terms) of a trajectory; fitness is 0 unless ``reason`` is ``"ok"``."""
+    """(fitness, terms) of a trajectory; fitness is 0 unless ``reason`` is ``"ok"``.
+
+    ``tilts_rad`` and ``heights_m`` (every control step) are read by the ``"walk"`` fitness.
+    """
     check_fitness_name(name)
     terms = speed_terms(base_positions_m, duration_s)
+    if name in NEEDS_TILT:
+        tilts = np.zeros((0, 3)) if tilts_rad is None else tilts_rad
+        heights = np.zeros(0) if heights_m is None else heights_m
+        terms.update(walk_terms(tilts, heights, terms["dx_m"], duration_s, walk or WalkSettings()))
     fitness = FITNESS_FUNCTIONS[name](terms) if reason == OK else 0.0
     return fitness, terms
 
@@ -104,6 +126,7 @@ __all__ = [
     "FITNESS_FUNCTIONS",
     "FLUNG",
     "NAN",
+    "NEEDS_TILT",
     "OK",
     "check_fitness_name",
     "evaluate",
