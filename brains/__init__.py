@@ -26,7 +26,9 @@ engine``        WalkingEngineSpec` (the biped only)          double_support, swa
                                                              crouch_s, start_steps
 ==============  ===========================================  =================================
 
-Parameters are named ``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
+The walking engine (:data:`BODY_SPECIFIC_BRAIN_NAMES`) is made for the biped and refuses other
+bodies; :data:`BRAIN_NAMES` lists the brains for any body. Parameters are named
+``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
 slot path), so :func:`map_parameters` carries learned values from one body to another.
 """
 
@@ -68,8 +70,10 @@ BRAIN_NAMES: tuple[str, ...] = (
     "cppn-cpg",
     "cppn-spline",
     "hyperneat",
-    "walking-engine",
 )
+"""Brains for any body (evolution draws from these)."""
+BODY_SPECIFIC_BRAIN_NAMES: tuple[str, ...] = ("walking-engine",)
+"""Brains made for one reference body: the walking engine drives the biped only."""
 
 _DIRECT: dict[str, type] = {
     "cpg": CpgSpec,
@@ -87,7 +91,8 @@ _INTERNAL_FIELDS = frozenset({"topology", "brain_name", "plan"})
 def brain_options(name: str) -> tuple[str, ...]:
     """The option names ``make_brain(name, ...)`` accepts."""
     if name not in _DIRECT:
-        raise BrainError(f"unknown brain {name!r}; known: {', '.join(BRAIN_NAMES)}")
+        known = ", ".join(BRAIN_NAMES + BODY_SPECIFIC_BRAIN_NAMES)
+        raise BrainError(f"unknown brain {name!r}; known: {known}")
     fields = [f.name for f in dataclasses.fields(_DIRECT[name]) if f.name not in _INTERNAL_FIELDS]
     if _DIRECT[name] is CpgSpec:
         fields.append("coupling_range")
@@ -150,6 +155,7 @@ def map_parameters(
 
 
 __all__ = [
+    "BODY_SPECIFIC_BRAIN_NAMES",
     "BRAIN_NAMES",
     "Brain",
     "BrainError",

@@ -1,5 +1,5 @@
 """The ``tol`` command: one module under ``ecosystem.cli`` per group of commands (``bodies``,
-``simulate``, ``learn``, ``evolve``, ``locokit``).
+``simulate``, ``learn``, ``evolve``, ``locokit``, ``biped``).
 
 Each command module exposes ``add_arguments(command, parser)`` and ``run(args) -> int``. Errors
 that are the user's exit with code 2 and one line on stderr, never a traceback: a bad argument
@@ -31,6 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "report": ("evolve", "summarize a run: table, plots, JSON"),
     "arena": ("arena", "a population living in one arena: born, learning, mating (paper 001)"),
     "locokit": ("locokit", "LocoKit quadruped experiments (paper 000)"),
+    "biped": ("biped", "biped walking-pattern learning experiments (paper 003)"),
 }
 
 

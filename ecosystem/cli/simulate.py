@@ -147,12 +147,14 @@ def body_genome_data(spec: str) -> Any:
             return json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             return spec
+    from genome.errors import TolError
+
     try:
         from bodies.library import reference_genome
         from genome.serialize import body_to_json
 
         return json.loads(body_to_json(reference_genome(spec)))
-    except (ValueError, ImportError):
+    except (ValueError, ImportError, TolError):  # TolError: a plan-only body has no genome
         return spec
 
 

@@ -13,6 +13,9 @@ timeline (seconds since the start of the episode, after settling):
 * ``P/world/body/<link>``: the link's rigid motion (``Transform3D``) over time, and beneath it
   ``boxes``, ``cylinders``, ``spheres``: the link's shapes at the development pose (static);
 * ``P/world/trajectory``: the base trajectory as a line strip (static);
+* ``P/world/trajectories/centre_of_mass`` and ``P/world/trajectories/<foot link>``: the whole
+  body's centre-of-mass path and the path of every link named ``*foot`` (the biped's swing
+  feet), line strips (static);
 * ``P/joints/<joint>/angle_rad`` and ``target_rad``: time series per active joint;
 * ``P/fitness``: the fitness, reason and terms as a text document, and ``P/fitness/<term>`` as
   scalars at the end of the episode; ``P/genome``: the genome text, when given.
@@ -32,6 +35,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import rerun as rr
+from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan, Shape
 from ecosystem.sim.kinematics import link_motions as forward_link_motions
@@ -126,6 +130,7 @@ class RerunRecorder:
         self._log_ground(prefix)
         self._log_body(prefix, plan, times, link_motions)
         self._log_trajectory(prefix, outcome.base_positions_m)
+        self._log_mass_and_feet(prefix, plan, link_motions)
         self._log_joints(prefix, outcome, times)
         self._log_fitness(prefix, outcome, times)
         text = genome_text if genome_text is not None else self.genome_text
@@ -170,6 +175,27 @@ class RerunRecorder:
             rr.LineStrips3D([np.asarray(positions, dtype=float)], colors=[[230, 80, 40, 255]]),
             static=True,
         )
+
+    def _log_mass_and_feet(self, prefix: str, plan: BodyPlan, link_motions: np.ndarray) -> None:
+        """The whole body's centre-of-mass path and each foot link's path (links named
+        ``*foot``, e.g. the biped's ``L.foot``), as static line strips."""
+        if len(link_motions) < 2:
+            return
+        coms = np.array([link.com_m for link in plan.links], dtype=float)
+        masses = np.array([link.mass_kg for link in plan.links], dtype=float)
+        flat = link_motions.reshape(-1, 7)
+        points = Rotation.from_quat(flat[:, 3:]).apply(np.tile(coms, (len(link_motions), 1)))
+        points = (points + flat[:, :3]).reshape(len(link_motions), len(plan.links), 3)
+        com = (points * masses[None, :, None]).sum(axis=1) / masses.sum()
+        self.stream.log(f"{prefix}/world/trajectories/centre_of_mass",
+                        rr.LineStrips3D([com], colors=[[40, 120, 230, 255]]), static=True)
+        for index, link in enumerate(plan.links):
+            if link.name.endswith("foot"):
+                self.stream.log(
+                    f"{prefix}/world/trajectories/{entity_part(link.name)}",
+                    rr.LineStrips3D([points[:, index]], colors=[[240, 180, 30, 255]]),
+                    static=True,
+                )
 
     def _log_joints(self, prefix: str, outcome: Outcome, times: np.ndarray) -> None:
         index = [rr.TimeColumn(SIM_TIME, duration=times)]

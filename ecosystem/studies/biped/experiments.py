@@ -99,17 +99,22 @@ def learning_curve(
     evaluations: int,
     stop: Callable[[list[float]], bool] | None = None,
 ) -> tuple[list[float], np.ndarray]:
-    """(fitness of every evaluation in order, best pattern) of one learner run."""
+    """(fitness of every evaluation in order, best pattern) of one learner run.
+
+    Batches are evaluated whole (a learner must be told all it asked); the curve and the best
+    pattern keep the first ``evaluations`` of them.
+    """
     learner = make_learner(learner_name, x0=x0, bounds=bounds, rng=np.random.default_rng(seed))
     curve: list[float] = []
+    patterns: list[np.ndarray] = []
     while len(curve) < evaluations and not (stop is not None and stop(curve)):
-        batch = learner.ask()[: evaluations - len(curve)]
+        batch = learner.ask()
         values = [evaluate(candidate) for candidate in batch]
         learner.tell(batch, values)
         curve.extend(values)
-    best = learner.best
-    assert best is not None
-    return curve, np.asarray(best.parameters, dtype=float)
+        patterns.extend(np.asarray(candidate, dtype=float) for candidate in batch)
+    curve, patterns = curve[:evaluations], patterns[:evaluations]
+    return curve, patterns[int(np.argmax(curve))]
 
 
 def best_so_far(curve: list[float]) -> list[float]:
