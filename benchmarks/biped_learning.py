@@ -55,7 +55,8 @@ def plot(result: dict, path: Path) -> None:
     surrogate = result["surrogate"]["best_so_far"]
     ax.plot(np.arange(1, len(surrogate) + 1), surrogate, color="k", lw=2,
             label="surrogate (deterministic)")
-    for (start, climb), color in zip(result["hillclimb"].items(), ("tab:red", "tab:blue")):
+    colors = ("tab:red", "tab:blue")
+    for (start, climb), color in zip(result["hillclimb"].items(), colors, strict=True):
         tracks = np.array([_held(run["best_so_far"], budget) for run in climb["runs"]])
         q1, median, q3 = np.percentile(tracks, [25, 50, 75], axis=0)
         x = np.arange(1, budget + 1)

@@ -34,7 +34,8 @@ from ``F_{k-1}`` to ``F_{k+1}``:
   solution ``mid + half * sinh((phi - 1/2) T / Tc) / sinh(T / (2 Tc))``;
 * CoM sideways: the LIPM over the support foot at ``y_s``,
   ``y_s * (1 - cosh((phi - 1/2) T / Tc) / cosh(T / (2 Tc)))`` (0 at the step's ends, velocity
-  continuous from step to step), scaled by ``sway_gain`` and ramped in over ``start_steps``;
+  continuous from step to step), scaled by ``sway_gain`` (full from the first step: the body
+  must be over the support foot before the other one lifts);
 * swing foot: still during the double support (a fraction ``double_support`` of the step, split
   between its start and end); in between, with ``s`` going 0 to 1, it moves along a cycloid
   ``s - sin(2 pi s) / (2 pi)`` forward and sideways and rises ``h_foot (1 - cos 2 pi s) / 2``.
@@ -89,7 +90,7 @@ class Pattern:
     @classmethod
     def from_vector(cls, vector: np.ndarray) -> Pattern:
         n, h_com, h_foot, w_feet = (float(v) for v in vector)
-        return cls(n_step_ph=int(round(n)), h_com_m=h_com, h_foot_m=h_foot, w_feet_m=w_feet)
+        return cls(n_step_ph=round(n), h_com_m=h_com, h_foot_m=h_foot, w_feet_m=w_feet)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -109,7 +110,7 @@ class BipedGeometry:
     def of(cls, plan: BodyPlan) -> BipedGeometry:
         joints = {j.name: j for j in plan.joints}
         names = tuple(j.name for j in plan.active_joints)
-        expected = tuple(f"{s}.{j}" for s in SIDES for j in LEG_JOINTS) + ("torso_yaw",)
+        expected = (*tuple(f"{s}.{j}" for s in SIDES for j in LEG_JOINTS), "torso_yaw")
         if plan.family != FAMILY or names != expected:
             raise BrainError(
                 f"brain {NAME!r} drives the biped (tol body biped), not body {plan.name!r}"
@@ -149,7 +150,7 @@ class WalkingEngineSpec(DirectBrain):
     * ``double_support``: fraction of a step with both feet down (0.2);
     * ``sway_gain``: scale of the LIPM's sideways CoM motion (1 = the pendulum over the foot);
     * ``crouch_s``: time to crouch from the straight development pose before walking (0.6 s);
-    * ``start_steps``: steps over which step length and sway ramp up from zero (2).
+    * ``start_steps``: steps over which the step length ramps up from zero (2).
     """
 
     plan: BodyPlan
@@ -253,7 +254,6 @@ class WalkingEngineController:
         support = 0 if k % 2 == 0 else 1  # 0 left, 1 right; the right foot swings first
         sign = 1.0 if support == 0 else -1.0
         before, at, after = self._foothold(k - 1), self._foothold(k), self._foothold(k + 1)
-        ramp = min(1.0, (k + 1) / (spec.start_steps + 1))
         ratio = self.step_s / (2.0 * self._tc_s)
         shape = math.sinh((phi - 0.5) * 2.0 * ratio) / math.sinh(ratio)
         com_x = (before + 2.0 * at + after) / 4.0 + (after - before) / 4.0 * shape

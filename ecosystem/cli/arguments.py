@@ -104,11 +104,11 @@ def add_fitness_argument(parser: argparse.ArgumentParser) -> None:
 
 
 __all__ = [
-    "add_fitness_argument",
     "MAX_COUNT",
     "MAX_EPISODE_S",
     "MAX_WORKERS",
     "SEED_LIMIT",
+    "add_fitness_argument",
     "episode_seconds",
     "non_negative_int",
     "positive_float",

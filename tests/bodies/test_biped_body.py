@@ -1,4 +1,4 @@
-"""The biped reference body (paper 003's PKU-HR3): size, mass, joints, URDF, standing in PyBullet."""
+"""The biped reference body (after paper 003's PKU-HR3): size, mass, joints, URDF, standing."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from ecosystem.sim.episode import EpisodeSettings, run_episode
 
 
 class _Hold:
-    def control(self, dt_s, sensors):  # noqa: ANN001, ANN201
+    def control(self, dt_s, sensors):
         return np.zeros(13)
 
 

@@ -34,7 +34,7 @@ def _write(tmp_path: Path, data: object) -> Path:
     return path
 
 
-def test_simulate_a_named_pattern_with_the_walk_fitness(tmp_path: Path, capsys) -> None:  # noqa: ANN001
+def test_simulate_a_named_pattern_with_the_walk_fitness(tmp_path: Path, capsys) -> None:
     path = _write(tmp_path, HAND_TUNED_FILE)
     code = main(["simulate", "biped", "--brain", "walking-engine", "--params", str(path),
                  "--fitness", "walk", "--seconds", "3", "--json"])
@@ -53,7 +53,7 @@ def test_simulate_a_named_pattern_with_the_walk_fitness(tmp_path: Path, capsys) 
 )
 @pytest.mark.parametrize("command", ["simulate", "biped"])
 def test_bad_patterns_exit_2_with_one_line_naming_them(
-    tmp_path: Path, capsys, pattern: dict, message: str, command: str  # noqa: ANN001
+    tmp_path: Path, capsys, pattern: dict, message: str, command: str
 ) -> None:
     path = _write(tmp_path, pattern)
     if command == "simulate":
