@@ -61,8 +61,9 @@ _GREY, _DARK, _BLUE = (0.75, 0.75, 0.78, 1.0), (0.15, 0.15, 0.18, 1.0), (0.25, 0
 class BipedDesign:
     """Dimensions (m) and masses (kg) of the biped; the defaults total 0.56 m and 3.51 kg.
 
-    Heights at the development pose: sole 0, ankle ``ankle_height_m`` (0.035), knee 0.155,
-    hip 0.275, pelvis top 0.305, torso top 0.475, head top 0.56.
+    Heights at the development pose: sole 0, ankle 0.04, knee 0.19, hip 0.34, pelvis
+    0.348-0.378, torso top 0.475, head top 0.56; centre of mass 0.332 (0.5 mm ahead of the
+    hips). Masses: pelvis 0.40, torso with arms and head 1.88, each leg 0.615.
     """
 
     thigh_m: float = 0.15

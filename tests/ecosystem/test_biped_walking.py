@@ -64,3 +64,25 @@ def test_bad_patterns_exit_2_with_one_line_naming_them(
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err and str(path) in err
+
+
+def test_recording_shows_centre_of_mass_and_foot_paths(tmp_path: Path) -> None:
+    from rerun.chunk import RrdReader
+
+    path = tmp_path / "walk.rrd"
+    pattern = _write(tmp_path, HAND_TUNED_FILE)
+    assert main(["simulate", "biped", "--brain", "walking-engine", "--params", str(pattern),
+                 "--fitness", "walk", "--seconds", "2", "--rrd", str(path)]) == 0
+    entities = {str(chunk.entity_path) for chunk in RrdReader(path).stream().to_chunks()}
+    for name in ("centre_of_mass", "L.foot", "R.foot"):
+        assert f"/episode/world/trajectories/{name}" in entities
+
+
+def test_learn_the_pattern_with_the_walk_fitness(capsys) -> None:
+    code = main(["learn", "biped", "--brain", "walking-engine", "--learner", "hillclimb",
+                 "--fitness", "walk", "--evaluations", "3", "--seconds", "2", "--workers", "1",
+                 "--json"])
+    report = json.loads(capsys.readouterr().out)
+    assert code == 0 and len(report["curve"]) == 3
+    assert len(report["best_parameters"]) == 4
+    assert "stability" in report["best_outcome"]["terms"]
