@@ -213,19 +213,16 @@ class WalkingEngineController:
         self._hip_m = geometry.hip_height_for(pattern.h_com_m)
         self._half_width_m = (pattern.w_feet_m + geometry.foot_width_m) / 2.0
         self.time_s = 0.0
-        self.last_plan: StancePlan | None = None
-        """The pelvis and feet positions behind the last targets (for recordings)."""
 
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
         """Advance by ``dt_s`` and return the 13 joint targets (rad) of the current sub-action."""
         self.time_s += dt_s
         sub = self._spec.sub_action_s
         held_s = math.floor(self.time_s / sub + 1e-9) * sub
-        plan = self.stance(held_s)
-        self.last_plan = plan
-        return self.targets(plan)
+        return self.targets(self.stance(held_s))
 
     def targets(self, plan: StancePlan) -> np.ndarray:
+        """The joint targets (rad; six per leg by IK, then the torso's 0) of a stance plan."""
         g = self._geometry
         out = np.zeros(2 * len(LEG_JOINTS) + 1)
         for i, sign in enumerate((1.0, -1.0)):

@@ -87,7 +87,7 @@ def _learn(args: argparse.Namespace) -> dict[str, Any]:
 
 def format_result(result: dict[str, Any]) -> str:
     if result["experiment"] == "pattern":
-        return "\n".join([_pattern_line("pattern", result)])
+        return _pattern_line("pattern", result)
     surrogate = result["surrogate"]
     lines = [
         f"surrogate (deterministic): fitness {surrogate['fitness_at_reference']:.4f} after 30 "

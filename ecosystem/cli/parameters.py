@@ -69,11 +69,12 @@ def read_parameter_vector(
     data = read_json(path, option)
     if isinstance(data, dict):
         key = next((k for k in ("parameters", "best_parameters") if k in data), None)
-        if key is None and names is not None:
+        if key is None and names is not None and set(data) & set(names):
             data = _by_name(data, names, f"{option} {path}")
         elif key is None:
             raise UserError(
                 f"{option} {path}: an object needs a 'best_parameters' or 'parameters' key"
+                + (" or the brain's parameter names" if names else "")
             )
         else:
             data = data[key]
@@ -90,12 +91,13 @@ def read_parameter_vector(
 def _by_name(data: dict[str, Any], names: tuple[str, ...], label: str) -> list[Any]:
     """The values of ``data`` in the order of ``names``; UserError naming a missing or unknown
     name."""
+    listed = ", ".join(names) if len(names) <= 8 else f"{len(names)} parameter names"
     missing = [name for name in names if name not in data]
     if missing:
-        raise UserError(f"{label}: missing {missing[0]!r} (needs {', '.join(names)})")
+        raise UserError(f"{label}: missing {missing[0]!r} (needs {listed})")
     unknown = sorted(set(data) - set(names))
     if unknown:
-        raise UserError(f"{label}: unknown key {unknown[0]!r} (expected {', '.join(names)})")
+        raise UserError(f"{label}: unknown key {unknown[0]!r} (expected {listed})")
     return [data[name] for name in names]
 
 
