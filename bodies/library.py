@@ -24,8 +24,9 @@ connectors; all joints bend in the vertical plane, the organism lying flat):
 * **H-n**: a two-module cross-bar with a left and a right leg at each end (4 extremities).
 
 Bodies that are not trees of modules are built as plans: the LocoKit quadruped
-(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs) and the hexapod of paper 002
-(:func:`bodies.hexapod.hexapod_plan`, six 2-DOF legs). To add a reference body, add a
+(:func:`bodies.locokit.quadruped_plan`, four closed-loop legs), the hexapod of paper 002
+(:func:`bodies.hexapod.hexapod_plan`, six 2-DOF legs) and the biped of paper 003
+(:func:`bodies.biped.biped_plan`, after PKU-HR3). To add a reference body, add a
 :class:`ReferenceBody` to ``_BUILT_IN`` (one entry).
 """
 
@@ -35,6 +36,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
+from bodies.biped import biped_plan
 from bodies.develop import DevelopLimits, develop
 from bodies.errors import BodyError
 from bodies.hexapod import hexapod_plan
@@ -181,6 +183,9 @@ _BUILT_IN: tuple[ReferenceBody, ...] = (
     ReferenceBody(name="hexapod", family="hexapod", make_plan=hexapod_plan,
                   description=("hexapod (paper 002, Kafka): core and 6 legs of 2 servos "
                                "(swing, lift), 12 active joints")),
+    ReferenceBody(name="biped", family="biped", make_plan=biped_plan,
+                  description=("biped after PKU-HR3 (paper 003): 56 cm, 3.51 kg, per leg 3 hip, "
+                               "1 knee and 2 ankle joints, a torso joint; 13 servos")),
 )
 
 REFERENCE_BODIES: dict[str, ReferenceBody] = {body.name: body for body in _BUILT_IN}

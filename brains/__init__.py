@@ -25,10 +25,14 @@ name            spec                                         options (see each m
                                                              automaton_period_s,
                                                              initial_states,
                                                              move_phase_fraction
+``walking-      :class:`brains.walking_engine.               step_length_m, sub_action_s,
+engine``        WalkingEngineSpec` (the biped only)          double_support, sway_gain,
+                                                             crouch_s, start_steps
 ==============  ===========================================  =================================
 
-:data:`BRAIN_NAMES` are the brains for any body; :data:`BODY_BRAINS` those for one body
-(``ca``: the lookup-table automata of paper 002 on the hexapod).
+:data:`BRAIN_NAMES` are the brains for any body (evolution draws from these); :data:`BODY_BRAINS`
+those made for one reference body, which refuse any other (``ca``: the lookup-table automata of
+paper 002 on the hexapod; ``walking-engine``: the walking engine of paper 003 on the biped).
 
 Parameters are named ``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
 slot path), so :func:`map_parameters` carries learned values from one body to another.
@@ -63,6 +67,7 @@ from brains.sine import SineSpec
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
 from brains.topology import DEFAULT_COUPLING_RANGE, BrainTopology
+from brains.walking_engine import WalkingEngineSpec
 
 BRAIN_NAMES: tuple[str, ...] = (
     "cpg",
@@ -73,8 +78,9 @@ BRAIN_NAMES: tuple[str, ...] = (
     "cppn-spline",
     "hyperneat",
 )
+"""Brains for any body (evolution draws from these)."""
 
-BODY_BRAINS: tuple[str, ...] = ("ca",)
+BODY_BRAINS: tuple[str, ...] = ("ca", "walking-engine")
 """Brains for one body only (``make_brain`` raises BrainError for another body)."""
 
 _DIRECT: dict[str, type] = {
@@ -85,8 +91,9 @@ _DIRECT: dict[str, type] = {
     "cppn-cpg": CpgSpec,
     "cppn-spline": SplineSpec,
     "hyperneat": SubstrateSpec,
+    "walking-engine": WalkingEngineSpec,
 }
-_INTERNAL_FIELDS = frozenset({"topology", "brain_name"})
+_INTERNAL_FIELDS = frozenset({"topology", "brain_name", "plan"})
 
 
 def brain_options(name: str) -> tuple[str, ...]:
@@ -114,6 +121,8 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
         )
     if name == "ca":
         return make_ca_brain(plan, **options)
+    if name == "walking-engine":
+        return _walking_engine(plan, options)
     coupling_range = int(options.pop("coupling_range", DEFAULT_COUPLING_RANGE))
     cppn_config = options.pop("cppn_config", None)
     topology = BrainTopology.from_plan(plan, coupling_range=coupling_range)
@@ -125,6 +134,15 @@ def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
     if name in CPPN_BRAIN_NAMES:
         return make_cppn_brain(name, direct, cppn_config)
     brain: Brain = direct
+    return brain
+
+
+def _walking_engine(plan: BodyPlan, options: dict[str, Any]) -> Brain:
+    try:
+        engine = WalkingEngineSpec(plan=plan, **options)
+    except TypeError as error:
+        raise BrainError(f"brain 'walking-engine': bad options {options}: {error}") from error
+    brain: Brain = engine
     return brain
 
 
@@ -168,6 +186,7 @@ __all__ = [
     "SineSpec",
     "SplineSpec",
     "SubstrateSpec",
+    "WalkingEngineSpec",
     "brain_options",
     "check_parameters",
     "make_brain",

@@ -116,11 +116,22 @@ def episode_seconds(text: str) -> float:
     return value
 
 
+def add_fitness_argument(parser: argparse.ArgumentParser) -> None:
+    """``--fitness NAME``: the episode's fitness function (``speed``, default, or ``walk``)."""
+    from ecosystem.sim.fitness import FITNESS_FUNCTIONS
+
+    parser.add_argument(
+        "--fitness", default="speed", choices=sorted(FITNESS_FUNCTIONS),
+        help="fitness: speed (cm/s, paper 001) or walk (speed and stability, paper 003); speed",
+    )
+
+
 __all__ = [
     "MAX_COUNT",
     "MAX_EPISODE_S",
     "MAX_WORKERS",
     "SEED_LIMIT",
+    "add_fitness_argument",
     "episode_seconds",
     "frame_rate",
     "frame_size",
@@ -132,3 +143,4 @@ __all__ = [
     "seed",
     "worker_count",
 ]
+

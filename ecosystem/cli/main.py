@@ -1,5 +1,5 @@
 """The ``tol`` command: one module under ``ecosystem.cli`` per group of commands (``bodies``,
-``simulate``, ``learn``, ``evolve``, ``locokit``, ``hexapod``).
+``simulate``, ``learn``, ``evolve``, ``locokit``, ``hexapod``, ``biped``).
 
 Each command module exposes ``add_arguments(command, parser)`` and ``run(args) -> int``. Errors
 that are the user's exit with code 2 and one line on stderr, never a traceback: a bad argument
@@ -32,6 +32,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "arena": ("arena", "a population living in one arena: born, learning, mating (paper 001)"),
     "locokit": ("locokit", "LocoKit quadruped experiments (paper 000)"),
     "hexapod": ("hexapod", "hexapod lookup-table automata experiments (paper 002)"),
+    "biped": ("biped", "biped walking-pattern learning experiments (paper 003)"),
 }
 
 

@@ -1,7 +1,7 @@
 """``tol simulate``: one body, one brain, one episode.
 
-    tol simulate BODY --brain cpg|hopf|sine|spline|cppn-cpg|cppn-spline|hyperneat
-                 --seconds T --seed S [--params FILE] [--rrd OUT.rrd]
+    tol simulate BODY --brain cpg|hopf|sine|spline|cppn-cpg|cppn-spline|hyperneat|ca|walking-engine
+                 --seconds T --seed S [--params FILE] [--fitness speed|walk] [--rrd OUT.rrd]
                  [--mp4 OUT.mp4 [--fps F] [--size WxH]] [--json]
 
 BODY is a reference body name (``tol bodies``), a body genome JSON file, or ``-`` (stdin).
@@ -12,7 +12,9 @@ For ``--brain ca`` (the hexapod's lookup tables) ``--params`` is a list of table
 binary table by default) or a table genome ``{"kind": "table", "layout": "4-zone", ...}``
 (:mod:`genome.table`), whose layout picks the discretization; without it, a random table.
 ``--params FILE`` is a JSON list of floats (or an object with ``parameters`` or
-``best_parameters``, as ``tol learn --json`` prints), or a CPPN genome JSON for a CPPN brain; the
+``best_parameters``, as ``tol learn --json`` prints; or an object with one value per parameter
+name, such as a walking pattern ``{"n_step_ph": 58, "h_COM": 0.285, "h_foot": 0.032,
+"w_feet": 0.038}``), or a CPPN genome JSON for a CPPN brain; the
 brain checks it (:meth:`brains.base.Brain.controller_for`): a list of the wrong length, or with a
 value outside the brain's bounds (which the brain would clip silently), exits with code 2 and one
 line. ``--seconds`` is in (0, 3600]; ``--rrd`` is checked writable before the episode runs.
@@ -35,7 +37,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import episode_seconds, frame_rate, frame_size, seed
+from ecosystem.cli.arguments import (
+    add_fitness_argument,
+    episode_seconds,
+    frame_rate,
+    frame_size,
+    seed,
+)
 from ecosystem.cli.errors import UserError
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.parameters import check_within_bounds, read_json, read_parameter_vector
@@ -44,7 +52,10 @@ if TYPE_CHECKING:
     from brains.base import Brain, Candidate, Controller
     from ecosystem.life.infancy_json import JsonValue
 
-BRAIN_CHOICES = "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat, ca (hexapod)"
+BRAIN_CHOICES = (
+    "cpg, hopf, sine, spline, cppn-cpg, cppn-spline, hyperneat, ca (hexapod), "
+    "walking-engine (biped)"
+)
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -61,6 +72,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         "--params", type=Path, default=None,
         help="JSON list of brain parameters, or a CPPN genome JSON for cppn brains",
     )
+    add_fitness_argument(parser)
     parser.add_argument("--rrd", type=Path, default=None, help="write a Rerun recording here")
     parser.add_argument("--mp4", type=Path, default=None, metavar="OUT",
                         help="render the episode off-screen to this MP4 video")
@@ -105,7 +117,7 @@ def _simulate(args: argparse.Namespace, plan: Any, controller: Any, brain_genome
     """Run the episode (recording it when ``--rrd`` is given); the Outcome."""
     from ecosystem.sim.episode import EpisodeSettings, recording_settings, run_episode
 
-    settings = EpisodeSettings(seconds=args.seconds)
+    settings = EpisodeSettings(seconds=args.seconds, fitness=args.fitness)
     if args.rrd is None:
         return run_episode(plan, controller, settings)
     from ecosystem.runs.recorder import RerunRecorder
@@ -142,7 +154,7 @@ def make_controller(
     if params is None:
         candidate = brain.born_candidate(brain.random_genome(rng))
     else:
-        candidate = read_candidate(params)
+        candidate = read_candidate(params, tuple(brain.parameter_names()))
         if isinstance(candidate, np.ndarray):
             check_within_bounds(brain, candidate, f"--params {params}")
     try:
@@ -162,9 +174,10 @@ def table_brain_options(brain: str, params: Path | None) -> dict[str, Any]:
     return {}
 
 
-def read_candidate(path: Path) -> Candidate:
+def read_candidate(path: Path, names: tuple[str, ...] | None = None) -> Candidate:
     """A CPPN genome (bare, or wrapped as ``{"kind": "cppn", "cppn": {...}}``) or else a
-    parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`) from ``path``."""
+    parameter vector (:func:`ecosystem.cli.parameters.read_parameter_vector`, by ``names``
+    when the file is an object of named values) from ``path``."""
     from genome.cppn import CPPN_SCHEMA, CppnGenome
     from genome.table import table_from_dict
 
@@ -175,7 +188,7 @@ def read_candidate(path: Path) -> Candidate:
         data = data.get("cppn")
     if isinstance(data, dict) and data.get("schema") == CPPN_SCHEMA:
         return CppnGenome.from_dict(data, source=str(path))
-    return read_parameter_vector(path, "--params")
+    return read_parameter_vector(path, "--params", names)
 
 
 def body_genome_data(spec: str) -> Any:
@@ -186,12 +199,14 @@ def body_genome_data(spec: str) -> Any:
             return json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             return spec
+    from genome.errors import TolError
+
     try:
         from bodies.library import reference_genome
         from genome.serialize import body_to_json
 
         return json.loads(body_to_json(reference_genome(spec)))
-    except (ValueError, ImportError):
+    except (ValueError, ImportError, TolError):  # TolError: a plan-only body has no genome
         return spec
 
 
