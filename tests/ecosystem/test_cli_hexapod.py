@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from ecosystem.cli.main import main
+from tests.ecosystem.rrd_reading import view_origins
 
 
 def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
@@ -62,3 +63,5 @@ def test_learn_coop_q_writes_a_gait_recording(capsys, tmp_path: Path):
     report = json.loads(out)
     assert code == 0 and len(report["curve"]) == 3 and len(report["best_table"]) == 135
     assert rrd.stat().st_size > 0
+    views = view_origins(rrd)
+    assert ("TimeSeries", "trial/gait") in views and ("3D", "trial/world") in views

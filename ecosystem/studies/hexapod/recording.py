@@ -3,7 +3,8 @@
 Layout: ``trial/...`` the episode (:mod:`ecosystem.runs.recorder`: body, trajectory, joints),
 ``trial/gait/<leg>`` each leg's automaton state (zone index) per automaton step on the same
 ``sim_time`` timeline, ``learning/<name>`` the learning curve (``step`` timeline: generation or
-automaton step) and ``learning/table`` the table as text.
+automaton step) and ``learning/table`` the table as text. The file opens in the episode layout
+with the gait diagram and the learning curves among its tabs.
 """
 
 from __future__ import annotations
@@ -15,7 +16,8 @@ import numpy as np
 
 from bodies.plan import BodyPlan
 from brains.automaton import LEG_NAMES
-from ecosystem.runs.recorder import SIM_TIME, RerunRecorder
+from ecosystem.runs.blueprints import blueprint, episode_views, series_view
+from ecosystem.runs.recorder import SIM_TIME, RerunRecorder, joint_names
 from ecosystem.sim.episode import recording_settings, run_episode
 from ecosystem.studies.hexapod.walking import WalkSettings
 
@@ -25,8 +27,9 @@ def record_trial(path: Path, plan: BodyPlan, settings: WalkSettings, table: np.n
     """Write the trial of the binary ``table`` and the learning ``curves`` to ``path``."""
     brain = settings.brain()
     controller = brain.controller(table)
-    with RerunRecorder(path, prefix="trial") as recorder:
-        run_episode(plan, controller, recording_settings(settings.episode()), recorder=recorder)
+    with RerunRecorder(path, prefix="trial", episode_layout=False) as recorder:
+        outcome = run_episode(plan, controller, recording_settings(settings.episode()),
+                              recorder=recorder)
         states = np.array(controller.history)
         times = np.arange(len(states)) * settings.automaton_period_s
         for leg, name in enumerate(LEG_NAMES):
@@ -36,6 +39,10 @@ def record_trial(path: Path, plan: BodyPlan, settings: WalkSettings, table: np.n
             recorder.log_series(f"learning/{name}", values, timeline="step", name=name)
         recorder.log_text("learning/table", json.dumps([int(v) for v in table]),
                           media_type="text/plain")
+        recorder.send_blueprint(blueprint(episode_views(
+            "trial", joint_names(outcome), name="hexapod",
+            extra=[series_view("gait diagram (zone per leg)", "trial/gait"),
+                   series_view("learning (per step)", "learning")])))
 
 
 __all__ = ["record_trial"]
