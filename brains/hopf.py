@@ -23,8 +23,17 @@ Output modes:
 
 * ``"oscillate"``: ``target_k = amplitude_k * x_k`` (radians, clipped to the joint limits);
 * ``"rotate"``: continuous rotation, ``target_k = direction * atan2(x_k, y_k)`` (the paper's
-  ``arctan(x/y)`` with the quadrant chosen), unwrapped so the target grows without jumps and a
-  position servo can track it. With ``direction = 1`` the angle decreases as the phase advances.
+  ``arctan(x/y)`` with the quadrant chosen). With ``direction = 1`` the angle decreases as the
+  phase advances. ``setpoint`` says how that angle reaches a position servo:
+
+  - ``"unwrapped"`` (default): the target grows without jumps, counting whole turns; a servo
+    that falls behind (a stalled or loaded crank) must make up every lost turn, running at its
+    torque limit until it has;
+  - ``"circular"``: the setpoint is an angle on the circle, as the paper's ``arctan`` is: the
+    target sent is the equivalent of the setpoint nearest to the measured joint angle
+    (``angle + wrap(target - angle)``, the error wrapped into [-pi, pi)), as a servo that
+    measures its angle modulo a turn tracks it; a crank that falls more than half a turn
+    behind slips to the next cycle instead of owing it.
 
 All oscillators start at phase pi/2 (``x = 0, y = 1``), so both modes start at target 0 (the rest
 pose); ``initial_phase="locked"`` instead starts each joint oscillator at its phase shift, and
@@ -67,6 +76,7 @@ from brains.topology import BrainTopology, ParameterLayout
 
 HopfMode = Literal["oscillate", "rotate"]
 InitialPhase = Literal["clock", "locked"]
+Setpoint = Literal["unwrapped", "circular"]
 Integrator = Literal["auto", "rk4"]
 _FREQUENCY_BOUNDS_HZ = (0.05, 5.0)
 
@@ -92,6 +102,7 @@ class HopfSpec(DirectBrain):
     direction: float = 1.0
     initial_radius: float = 1.0
     integrator: Integrator = "auto"
+    setpoint: Setpoint = "unwrapped"
     brain_name: str = "hopf"
 
     def __post_init__(self) -> None:
@@ -110,6 +121,10 @@ class HopfSpec(DirectBrain):
             raise BrainError("hopf: amplitude_rad must be >= 0, gamma and initial_radius > 0")
         if self.integrator not in ("auto", "rk4"):
             raise BrainError(f"hopf: integrator must be 'auto' or 'rk4', got {self.integrator!r}")
+        if self.setpoint not in ("unwrapped", "circular"):
+            raise BrainError(
+                f"hopf: setpoint must be 'unwrapped' or 'circular', got {self.setpoint!r}"
+            )
         if self.direction not in (1.0, -1.0):
             raise BrainError(f"hopf: direction must be 1 or -1, got {self.direction}")
 
@@ -200,6 +215,7 @@ class HopfController:
         self._closed_form = spec.integrator == "auto" and spec.feedback_weight == 0.0
         self._amplitudes = np.zeros(spec.topology.n_joints)
         self._omega = 0.0
+        self._circular = spec.mode == "rotate" and spec.setpoint == "circular"
 
     def retune(self, parameters: np.ndarray) -> None:
         """Use new parameters from now on, keeping the oscillator states (online learning)."""
@@ -277,7 +293,8 @@ class HopfController:
             self._on_cycle = bool(np.all(self.radius == 1.0))
 
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
-        """Advance ``dt_s`` seconds; joint targets in radians (unwrapped when rotating)."""
+        """Advance ``dt_s`` seconds; joint targets in radians (rotating: unwrapped, or the
+        setpoint's equivalent nearest to the measured angle with ``setpoint="circular"``)."""
         if dt_s != self._dt:
             self._prepare(dt_s)
         self._advance(dt_s)
@@ -285,7 +302,12 @@ class HopfController:
             scale = self._amplitudes if self._on_cycle else self._amplitudes * self.radius[1:]
             targets = scale * np.cos(self.theta[1:])
             return np.minimum(np.maximum(targets, self._lower), self._upper)
-        return self._spec.direction * (0.5 * math.pi - self.theta[1:])
+        targets = self._spec.direction * (0.5 * math.pi - self.theta[1:])
+        if not self._circular:
+            return targets
+        angles = np.asarray(sensors.joint_angles_rad, dtype=float)
+        error = np.remainder(targets - angles + math.pi, 2.0 * math.pi) - math.pi
+        return angles + error
 
 
 __all__ = ["HopfController", "HopfMode", "HopfSpec"]

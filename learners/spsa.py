@@ -30,6 +30,10 @@ Choices (documented because the paper leaves them open):
   actual difference ``x+_i - x-_i`` of each coordinate (eq. 4 exactly when nothing is clipped,
   and a coordinate whose pair collapsed on a bound gets no gradient). ``theta`` is clipped into
   the box after each step.
+* **Periodic parameters.** ``wrap=True`` treats every coordinate as an angle whose range is one
+  full turn (a phase in ``[-pi, pi]``): candidates and ``theta`` wrap around the box (modulo 1 in
+  unit coordinates) instead of being clipped, so a phase moves freely through pi = -pi and the
+  gradient is always eq. 4's ``(y+ - y-) / (2 c_k Delta_ki)``.
 * **Evaluations.** ``theta`` itself is never evaluated: every ``ask`` is one pair (2 evaluations,
   parallel), and ``best`` is the best candidate evaluated.
 """
@@ -58,6 +62,7 @@ class SpsaOptions:
     A: float = 10.0
     alpha: float = 0.602
     gamma: float = 0.101
+    wrap: bool = False
 
     def __post_init__(self) -> None:
         require(self.a > 0, NAME, f"a must be > 0, got {self.a}")
@@ -70,6 +75,9 @@ class SpsaOptions:
         )
         require(self.A >= 0, NAME, f"A must be >= 0, got {self.A}")
         require(self.alpha > 0 and self.gamma > 0, NAME, "alpha and gamma must be > 0")
+        require(isinstance(self.wrap, bool), NAME, f"wrap must be true or false, got {self.wrap!r}")
+        require(not self.wrap or self.c < 0.25, NAME,
+                f"c must be < 0.25 with wrap (a pair less than half a turn apart), got {self.c}")
 
 
 @register(NAME)
@@ -99,6 +107,9 @@ class SpsaLearner(VectorLearner):
     def _propose(self) -> list[np.ndarray]:
         _, c_k = self.gains(self._iteration)
         delta = self._rng.integers(0, 2, size=self._theta.size) * 2.0 - 1.0
+        if self.options.wrap:
+            return [np.remainder(self._theta + c_k * delta, 1.0),
+                    np.remainder(self._theta - c_k * delta, 1.0)]
         plus = np.clip(self._theta + c_k * delta, 0.0, 1.0)
         minus = np.clip(self._theta - c_k * delta, 0.0, 1.0)
         return [plus, minus]
@@ -107,10 +118,14 @@ class SpsaLearner(VectorLearner):
         a_k, _ = self.gains(self._iteration)
         plus, minus = batch
         spread = plus - minus
+        if self.options.wrap:  # the pair's difference on the circle: 2 c_k Delta_k exactly
+            spread = np.remainder(spread + 0.5, 1.0) - 0.5
         moved = spread != 0
         gradient = np.zeros_like(self._theta)
         gradient[moved] = (fitness[0] - fitness[1]) / spread[moved]
         step = a_k * gradient
         step = np.sign(step) * np.minimum(np.abs(step), self.options.epsilon)
-        self._theta = np.clip(self._theta + step, 0.0, 1.0)
+        moved_theta = self._theta + step
+        self._theta = (np.remainder(moved_theta, 1.0) if self.options.wrap
+                       else np.clip(moved_theta, 0.0, 1.0))
         self._iteration += 1

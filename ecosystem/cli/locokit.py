@@ -1,11 +1,11 @@
 """``tol locokit``: the LocoKit quadruped experiments of paper 000.
 
     tol locokit learn   [--trials 5] [--iterations 50] [--playback-windows 6] [--seed 0]
-                        [--rrd OUT] [--json]
-    tol locokit failure [--which hind-leg|knees|both] [--iterations 50]
-                        [--failure-iterations 40] [--seed 0] [--rrd OUT] [--json]
+                        [--workers K] [--rrd OUT] [--json]
+    tol locokit failure [--which hind-leg|knees|both] [--trials 5] [--iterations 50]
+                        [--failure-iterations 40] [--seed 0] [--workers K] [--rrd OUT] [--json]
     tol locokit legs    [--narrow] [--leg-iterations 200] [--iterations 50] [--seed 0]
-                        [--rrd OUT] [--json]
+                        [--workers K] [--rrd OUT] [--json]
     tol locokit leg-extremes [--leg-iterations 100] [--seed 0] [--json]
 
 ``learn``: online gait learning against the fixed gaits (Table 1): velocities in cm/s of the
@@ -15,6 +15,11 @@ playback velocity. ``failure``: velocity before a failure, after it without and 
 legs walking in PyBullet (sec. 6.3-6.4). ``leg-extremes``: A_max, S_max, L_min of eq. 8 by
 separate optimizations. ``--rrd OUT`` writes a Rerun recording of the (first) robot's life while
 it learns. ``--json`` prints one JSON object instead of the table.
+
+The robot lives of an experiment (fixed gaits, learning trials, failure lives) are independent,
+each with its own seed: ``--workers K`` runs them on K worker processes (default: all cores;
+1 runs them in this process) with the same results for any K. A progress bar on stderr counts
+the reward windows (and leg-optimization iterations) as they are simulated.
 """
 
 from __future__ import annotations
@@ -24,8 +29,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.arguments import positive_int, seed
+from ecosystem.cli.arguments import positive_int, seed, worker_count
 from ecosystem.cli.outputs import writable_output
+from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
 
 
@@ -34,6 +40,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     learn = sub.add_parser("learn", help="online gait learning vs the trot (Table 1)")
     learn.add_argument("--trials", type=positive_int, default=5, help="learning trials (5)")
     failure = sub.add_parser("failure", help="actuator failures (sec. 6.2)")
+    failure.add_argument("--trials", type=positive_int, default=5,
+                         help="robot lives per failure (5)")
     failure.add_argument("--which", choices=("hind-leg", "knees", "both"), default="both",
                          help="which actuators stop (both: one run each)")
     failure.add_argument("--failure-iterations", type=positive_int, default=40,
@@ -49,6 +57,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
                        help="reward windows of a playback (6)")
         p.add_argument("--rrd", default=None, metavar="OUT",
                        help=f"write a Rerun recording of the robot's life ({name})")
+        p.add_argument("--workers", metavar="K", type=worker_count, default=None,
+                       help="worker processes for the independent robot lives (all cores)")
     for p in (legs, extremes):
         p.add_argument("--leg-iterations", type=positive_int, default=None,
                        help="SPSA iterations on the leg lengths (legs 200, extremes 100)")
@@ -73,33 +83,45 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+class _StepsBar(StderrProgress):
+    """Reward windows (and leg iterations) simulated, of all the experiment's lives."""
+
+    def __init__(self, experiment: str) -> None:
+        super().__init__(1, head=f"locokit {experiment}", count_label="steps")
+
+    def update(self, done: int, total: int) -> None:
+        self.progress.update(self.task, completed=done, total=total)
+
+
 def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     from bodies.locokit import quadruped_plan
+    from ecosystem.runs.executors import open_executor
     from ecosystem.studies.locokit import experiments as lk
-    from ecosystem.studies.locokit.legs import LegSpsaSettings, find_leg_extremes
+    from ecosystem.studies.locokit.legs import LegSpsaSettings
 
-    if args.experiment == "leg-extremes":
-        settings = LegSpsaSettings(iterations=args.leg_iterations or 100)
-        return {"experiment": "leg-extremes",
-                **find_leg_extremes(rng=_rng(args.seed), settings=settings)}
-    budget = lk.GaitBudget(
-        iterations=args.iterations, playback_windows=args.playback_windows,
-        failure_iterations=getattr(args, "failure_iterations", 40),
-    )
-    if args.experiment == "learn":
-        return lk.learning_experiment(quadruped_plan(), trials=args.trials, seed=args.seed,
-                                      budget=budget, rrd_path=args.rrd)
-    if args.experiment == "failure":
-        which = ("hind-leg", "knees") if args.which == "both" else (args.which,)
-        runs = [
-            lk.failure_experiment(quadruped_plan(), failure, seed=args.seed, budget=budget,
-                                  rrd_path=args.rrd if i == 0 else None)
-            for i, failure in enumerate(which)
-        ]
-        return {"experiment": "failure", "runs": runs}
-    legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
-    return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
-                              rrd_path=args.rrd, narrow=args.narrow)
+    with _StepsBar(args.experiment) as bar:
+        if args.experiment == "leg-extremes":
+            settings = LegSpsaSettings(iterations=args.leg_iterations or 100)
+            return lk.leg_extremes_experiment(seed=args.seed, settings=settings,
+                                              progress=bar.update)
+        budget = lk.GaitBudget(
+            iterations=args.iterations, playback_windows=args.playback_windows,
+            failure_iterations=getattr(args, "failure_iterations", 40),
+        )
+        with open_executor("local", workers=args.workers) as executor:
+            if args.experiment == "learn":
+                return lk.learning_experiment(
+                    quadruped_plan(), trials=args.trials, seed=args.seed, budget=budget,
+                    rrd_path=args.rrd, executor=executor, progress=bar.update)
+            if args.experiment == "failure":
+                which = tuple(lk.FAILURES) if args.which == "both" else (args.which,)
+                return lk.failure_experiment(
+                    quadruped_plan(), which, trials=args.trials, seed=args.seed, budget=budget,
+                    rrd_path=args.rrd, executor=executor, progress=bar.update)
+            legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
+            return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
+                                      rrd_path=args.rrd, narrow=args.narrow,
+                                      executor=executor, progress=bar.update)
 
 
 def _windows(args: argparse.Namespace) -> int:
@@ -112,10 +134,9 @@ def _windows(args: argparse.Namespace) -> int:
     return getattr(args, "trials", 1) * per_run + legs
 
 
-def _rng(seed: int) -> Any:
-    import numpy as np
-
-    return np.random.default_rng(seed)
+def _spread(values: dict[str, float]) -> str:
+    """``median [q1, q3]`` of :func:`ecosystem.studies.locokit.experiments.spread`."""
+    return f"{values['median']:5.2f} [{values['q1']:5.2f}, {values['q3']:5.2f}]"
 
 
 def format_table(result: dict[str, Any]) -> str:
@@ -134,15 +155,21 @@ def format_table(result: dict[str, Any]) -> str:
                          f"{trial['playback_cm_s']:8.2f}")
         lines.append(f"mean         {result['mean_learning_cm_s']:8.2f}  "
                      f"{result['mean_playback_cm_s']:8.2f}")
-        lines.append(f"learning cost {100 * result['learning_cost']:.1f} %")
+        lines.append(f"median [IQR] learning {_spread(result['learning'])}, "
+                     f"playback {_spread(result['playback'])}")
+        lines.append(f"learning cost {100 * result['learning_cost']:.1f} %, median playback / "
+                     f"diagonal trot {result['playback_over_trot']:.2f}")
         return "\n".join(lines)
     if kind == "failure":
-        lines = ["failure   before  after(no learning)  after(learning)  after(playback)"]
+        lines = ["median [IQR] over the trials (cm/s)",
+                 "failure   trials  before             after(no learning)  after(learning)"
+                 "    after(playback)    recovered"]
         for r in result["runs"]:
-            lines.append(f"{r['failure']:8s}  {r['before_cm_s']:6.2f}  "
-                         f"{r['after_without_learning_cm_s']:18.2f}  "
-                         f"{r['after_learning_cm_s']:15.2f}  "
-                         f"{r['after_learned_playback_cm_s']:15.2f}")
+            n = r["before_cm_s"]["n"]
+            lines.append(f"{r['failure']:8s}  {n:6d}  {_spread(r['before_cm_s'])}  "
+                         f"{_spread(r['after_without_learning_cm_s'])}  "
+                         f"{_spread(r['after_learning_cm_s'])}  "
+                         f"{_spread(r['after_learned_playback_cm_s'])}  {r['recovered']}/{n}")
         return "\n".join(lines)
     if kind == "legs":
         rows = []

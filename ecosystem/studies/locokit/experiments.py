@@ -7,21 +7,25 @@ Each returns a JSON-able dict (velocities in cm/s) that ``tol locokit`` prints.
 from __future__ import annotations
 
 import math
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from bodies.locokit import QuadrupedDesign, quadruped_plan
-from bodies.locokit_leg import LegEvaluation, evaluate_leg, narrow_limits
+from bodies.locokit_leg import LegEvaluation, LegLimits, evaluate_leg, narrow_limits
 from bodies.plan import BodyPlan
 from ecosystem.experiment.config import ConfigError
 from ecosystem.studies.locokit.legs import (
     DEFAULT_LEG_LIMITS,
     DEFAULT_LEG_SPSA,
+    LegOptimization,
     LegSpsaSettings,
+    find_leg_extremes,
     optimize_leg,
 )
+from ecosystem.studies.locokit.lives import Job, Progress, StepCallback, run_jobs
 from ecosystem.studies.locokit.recording import LifeRecording
 from ecosystem.studies.locokit.robot import (
     DEFAULT_GAIT_SETTINGS,
@@ -52,10 +56,12 @@ class GaitBudget:
 
 def fixed_gait_velocity(
     plan: BodyPlan, phases: tuple[float, ...], *, windows: int,
-    settings: GaitSettings = DEFAULT_GAIT_SETTINGS,
+    settings: GaitSettings = DEFAULT_GAIT_SETTINGS, on_step: StepCallback | None = None,
 ) -> float:
-    """Mean velocity (cm/s) of a fixed gait on a fresh robot, after one window of start-up."""
-    with OnlineRobot(plan, settings, initial_phases=phases) as robot:
+    """Mean velocity (cm/s) of a fixed gait on a fresh robot, after one window of start-up.
+
+    The robot has no randomness: a fixed gait gives one number, not a sample."""
+    with OnlineRobot(plan, settings, initial_phases=phases, on_window=on_step) as robot:
         robot.window(np.asarray(phases))
         return robot.velocity(np.asarray(phases), windows)
 
@@ -63,6 +69,7 @@ def fixed_gait_velocity(
 def gait_trial(
     plan: BodyPlan, *, seed: int, budget: GaitBudget = GaitBudget(),
     settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
+    on_step: StepCallback | None = None,
 ) -> dict[str, Any]:
     """One learning trial from all zeros: learning velocity, then playback of SPSA's theta.
 
@@ -70,7 +77,7 @@ def gait_trial(
     """
     rng = np.random.default_rng(seed)
     recording = LifeRecording() if rrd_path else None
-    with OnlineRobot(plan, settings, recorder=recording) as robot:
+    with OnlineRobot(plan, settings, recorder=recording, on_window=on_step) as robot:
         learner = spsa_for(robot, np.asarray(ZERO_GAIT), rng)
         trace = learn_online(robot, learner, budget.iterations)
         theta = trace.final_theta
@@ -91,41 +98,74 @@ def gait_trial(
         }
 
 
+def gait_windows(budget: GaitBudget, *, failure: bool = False) -> int:
+    """Reward windows of one learning trial (``failure``: of one failure life)."""
+    learning = 2 * budget.iterations + 1 + budget.playback_windows
+    if not failure:
+        return learning
+    return learning + 2 * budget.failure_iterations + 2 * (1 + budget.playback_windows)
+
+
+def spread(values: list[float]) -> dict[str, float]:
+    """Median, quartiles and mean of per-trial values (cm/s), for tables of replicate trials."""
+    q1, median, q3 = (float(v) for v in np.percentile(values, [25, 50, 75]))
+    return {"median": median, "q1": q1, "q3": q3, "mean": float(np.mean(values)),
+            "n": len(values)}
+
+
+FIXED_GAITS: dict[str, tuple[float, ...]] = {
+    "zero_start_cm_s": ZERO_GAIT, "paper_trot_cm_s": PAPER_TROT,
+    "diagonal_trot_cm_s": DIAGONAL_TROT,
+}
+"""The fixed gaits of Table 1: all-zero start, the paper's trot vector, our diagonal trot."""
+
+
 def learning_experiment(
     plan: BodyPlan, *, trials: int = 5, seed: int = 0, budget: GaitBudget = GaitBudget(),
     settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
+    executor: Executor | None = None, progress: Progress | None = None,
 ) -> dict[str, Any]:
-    """Sec. 6.1 / Table 1: the fixed gaits (all-zero start, paper trot vector, our diagonal
-    trot) and ``trials`` learning trials (seeds ``seed .. seed + trials - 1``).
+    """Sec. 6.1 / Table 1: the fixed gaits (:data:`FIXED_GAITS`) and ``trials`` learning trials
+    (seeds ``seed .. seed + trials - 1``), each an independent robot life (a job of
+    :func:`~ecosystem.studies.locokit.lives.run_jobs`: same results on any ``executor``).
 
-    ``learning_cost`` is 1 - mean learning velocity / mean playback velocity (paper: 11.6 %).
-    ``rrd_path`` records the first trial's life.
+    ``learning_cost`` is 1 - mean learning velocity / mean playback velocity (paper: 11.6 %);
+    ``learning`` and ``playback`` give median and quartiles over the trials; ``rrd_path``
+    records the first trial's life.
     """
     windows = budget.playback_windows
-    fixed = {
-        "zero_start_cm_s": fixed_gait_velocity(plan, ZERO_GAIT, windows=windows,
-                                               settings=settings),
-        "paper_trot_cm_s": fixed_gait_velocity(plan, PAPER_TROT, windows=windows,
-                                               settings=settings),
-        "diagonal_trot_cm_s": fixed_gait_velocity(plan, DIAGONAL_TROT, windows=windows,
-                                                  settings=settings),
-    }
-    results = [
-        gait_trial(plan, seed=seed + k, budget=budget, settings=settings,
-                   rrd_path=rrd_path if k == 0 else None)
+    fixed_jobs = [
+        Job(function=fixed_gait_velocity,
+            kwargs={"plan": plan, "phases": phases, "windows": windows, "settings": settings},
+            steps=1 + windows)
+        for phases in FIXED_GAITS.values()
+    ]
+    trial_jobs = [
+        Job(function=gait_trial,
+            kwargs={"plan": plan, "seed": seed + k, "budget": budget, "settings": settings,
+                    "rrd_path": rrd_path if k == 0 else None},
+            steps=gait_windows(budget))
         for k in range(trials)
     ]
-    learning = float(np.mean([r["learning_cm_s"] for r in results]))
-    playback = float(np.mean([r["playback_cm_s"] for r in results]))
+    done = run_jobs(fixed_jobs + trial_jobs, executor=executor, progress=progress)
+    fixed = dict(zip(FIXED_GAITS, done[: len(fixed_jobs)], strict=True))
+    results: list[dict[str, Any]] = done[len(fixed_jobs):]
+    learning = [r["learning_cm_s"] for r in results]
+    playback = [r["playback_cm_s"] for r in results]
+    trot = fixed["diagonal_trot_cm_s"]
     return {
         "experiment": "learn",
         "window_s": settings.window_s,
         "iterations": budget.iterations,
         **fixed,
         "trials": results,
-        "mean_learning_cm_s": learning,
-        "mean_playback_cm_s": playback,
-        "learning_cost": 1.0 - learning / playback if playback > 0 else math.nan,
+        "learning": spread(learning),
+        "playback": spread(playback),
+        "mean_learning_cm_s": float(np.mean(learning)),
+        "mean_playback_cm_s": float(np.mean(playback)),
+        "learning_cost": 1.0 - float(np.mean(learning) / np.mean(playback))
+        if np.mean(playback) > 0 else math.nan,
+        "playback_over_trot": float(np.median(playback)) / trot if trot > 0 else math.nan,
         "playback_beats_zero_start_in_every_trial": all(
             r["playback_cm_s"] > fixed["zero_start_cm_s"] for r in results),
     }
@@ -135,9 +175,10 @@ FAILURES: dict[str, tuple[int, ...]] = {"hind-leg": HIND_LEG_JOINTS, "knees": KN
 """The two failures of sec. 6.2 (active-joint indices that stop)."""
 
 
-def failure_experiment(
+def failure_trial(
     plan: BodyPlan, failure: str, *, seed: int = 0, budget: GaitBudget = GaitBudget(),
     settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
+    on_step: StepCallback | None = None,
 ) -> dict[str, Any]:
     """Sec. 6.2 on one robot life: learn from all zeros, play the gait back (velocity before the
     failure), stop the ``failure``'s actuators where they are, play the same gait back (after,
@@ -148,7 +189,7 @@ def failure_experiment(
     rng = np.random.default_rng(seed)
     recording = LifeRecording() if rrd_path else None
     windows = budget.playback_windows
-    with OnlineRobot(plan, settings, recorder=recording) as robot:
+    with OnlineRobot(plan, settings, recorder=recording, on_window=on_step) as robot:
         learner = spsa_for(robot, np.asarray(ZERO_GAIT), rng)
         before_trace = learn_online(robot, learner, budget.iterations)
         theta = before_trace.final_theta
@@ -164,7 +205,6 @@ def failure_experiment(
         if recording is not None and rrd_path:
             recording.write(rrd_path, robot, description=f"LocoKit failure {failure}")
         return {
-            "experiment": "failure",
             "failure": failure,
             "locked_joints": [robot.spec.topology.joint_names[i] for i in FAILURES[failure]],
             "seed": seed,
@@ -177,25 +217,87 @@ def failure_experiment(
         }
 
 
+FAILURE_COLUMNS: tuple[str, ...] = (
+    "before_cm_s", "after_without_learning_cm_s", "after_learning_cm_s",
+    "after_learned_playback_cm_s",
+)
+
+
+def failure_experiment(
+    plan: BodyPlan, failures: tuple[str, ...] = tuple(FAILURES), *, trials: int = 5,
+    seed: int = 0, budget: GaitBudget = GaitBudget(),
+    settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
+    executor: Executor | None = None, progress: Progress | None = None,
+) -> dict[str, Any]:
+    """Sec. 6.2 for each of ``failures`` over ``trials`` lives (seeds ``seed ..``): per failure
+    the trials and the median and quartiles of every column; ``recovered`` counts the trials
+    whose learning after the failure beats the failed gait without learning. ``rrd_path``
+    records the first life."""
+    for failure in failures:
+        if failure not in FAILURES:
+            raise ConfigError(f"unknown failure {failure!r} (known: {', '.join(FAILURES)})")
+    jobs = [
+        Job(function=failure_trial,
+            kwargs={"plan": plan, "failure": failure, "seed": seed + k, "budget": budget,
+                    "settings": settings,
+                    "rrd_path": rrd_path if (i, k) == (0, 0) else None},
+            steps=gait_windows(budget, failure=True))
+        for i, failure in enumerate(failures) for k in range(trials)
+    ]
+    done = run_jobs(jobs, executor=executor, progress=progress)
+    runs = []
+    for i, failure in enumerate(failures):
+        lives = done[i * trials:(i + 1) * trials]
+        runs.append({
+            "failure": failure,
+            "locked_joints": lives[0]["locked_joints"],
+            "trials": lives,
+            **{column: spread([life[column] for life in lives]) for column in FAILURE_COLUMNS},
+            "recovered": sum(1 for life in lives if life["after_learning_cm_s"]
+                             > life["after_without_learning_cm_s"]),
+        })
+    return {"experiment": "failure", "iterations": budget.iterations,
+            "failure_iterations": budget.failure_iterations, "runs": runs}
+
+
 def legs_experiment(
     *, seed: int = 0, settings: LegSpsaSettings = DEFAULT_LEG_SPSA,
     gait_budget: GaitBudget = GaitBudget(), gait: GaitSettings = DEFAULT_GAIT_SETTINGS,
     rrd_path: str | None = None, narrow: bool = False,
+    executor: Executor | None = None, progress: Progress | None = None,
 ) -> dict[str, Any]:
     """Sec. 6.3-6.4: SPSA on the six stick lengths (eq. 8) from the manual leg, then the
     quadruped with the optimized legs in PyBullet: the diagonal trot, and a learning trial
     (``rrd_path`` records it), next to the manual legs' trot. ``narrow`` adds sec. 6.4's narrow
     legal reachable space (:func:`bodies.locokit_leg.narrow_limits`) to the hard constraints."""
     limits = narrow_limits() if narrow else DEFAULT_LEG_LIMITS
-    optimization = optimize_leg(rng=np.random.default_rng(seed), settings=settings,
-                                limits=limits)
+    optimization = run_jobs(
+        [Job(function=optimize_leg_job,
+             kwargs={"seed": seed, "settings": settings, "limits": limits},
+             steps=settings.iterations)],
+        progress=_offset(progress, 0, settings.iterations + _legs_walk_windows(gait_budget)),
+    )[0]
     start = evaluate_leg(optimization.start, limits=limits)
     best = evaluate_leg(optimization.best, limits=limits)
     manual_plan = quadruped_plan()
     optimized_plan = quadruped_plan(QuadrupedDesign(leg=optimization.best))
     windows = gait_budget.playback_windows
-    walk = gait_trial(optimized_plan, seed=seed, budget=gait_budget, settings=gait,
-                      rrd_path=rrd_path)
+    trot = {"phases": DIAGONAL_TROT, "windows": windows, "settings": gait}
+    walk, manual_trot, optimized_trot = run_jobs(
+        [
+            Job(function=gait_trial,
+                kwargs={"plan": optimized_plan, "seed": seed, "budget": gait_budget,
+                        "settings": gait, "rrd_path": rrd_path},
+                steps=gait_windows(gait_budget)),
+            Job(function=fixed_gait_velocity, kwargs={"plan": manual_plan, **trot},
+                steps=1 + windows),
+            Job(function=fixed_gait_velocity, kwargs={"plan": optimized_plan, **trot},
+                steps=1 + windows),
+        ],
+        executor=executor,
+        progress=_offset(progress, settings.iterations,
+                         settings.iterations + _legs_walk_windows(gait_budget)),
+    )
     return {
         "experiment": "legs",
         "seed": seed,
@@ -204,15 +306,63 @@ def legs_experiment(
         "manual": {"design_mm": vars(optimization.start), **_leg_terms(start)},
         "optimized": {"design_mm": vars(optimization.best), **_leg_terms(best)},
         "fitness_curve": list(optimization.curve),
-        "manual_trot_cm_s": fixed_gait_velocity(manual_plan, DIAGONAL_TROT, windows=windows,
-                                                settings=gait),
-        "optimized_trot_cm_s": fixed_gait_velocity(optimized_plan, DIAGONAL_TROT,
-                                                   windows=windows, settings=gait),
+        "manual_trot_cm_s": manual_trot,
+        "optimized_trot_cm_s": optimized_trot,
         "optimized_learning_cm_s": walk["learning_cm_s"],
         "optimized_playback_cm_s": walk["playback_cm_s"],
         "optimized_broken": walk["broken"],
         "optimized_falls": walk["falls"],
     }
+
+
+def optimize_leg_job(
+    *, seed: int, settings: LegSpsaSettings, limits: LegLimits,
+    on_step: StepCallback | None = None,
+) -> LegOptimization:
+    """:func:`~ecosystem.studies.locokit.legs.optimize_leg` from the manual leg with eq. 8."""
+    return optimize_leg(rng=np.random.default_rng(seed), settings=settings, limits=limits,
+                        on_iteration=on_step)
+
+
+EXTREMES_SPSA = LegSpsaSettings(iterations=100)
+"""The budget of ``tol locokit leg-extremes``: 100 iterations per term."""
+
+
+def leg_extremes_experiment(
+    *, seed: int = 0, settings: LegSpsaSettings = EXTREMES_SPSA,
+    progress: Progress | None = None,
+) -> dict[str, Any]:
+    """A_max, S_max and L_min of eq. 8 (:func:`~ecosystem.studies.locokit.legs.find_leg_extremes`),
+    with progress counted in SPSA iterations."""
+    extremes = run_jobs(
+        [Job(function=_leg_extremes_job, kwargs={"seed": seed, "settings": settings},
+             steps=3 * settings.iterations)],
+        progress=progress,
+    )[0]
+    return {"experiment": "leg-extremes", **extremes}
+
+
+def _leg_extremes_job(
+    *, seed: int, settings: LegSpsaSettings, on_step: StepCallback | None = None,
+) -> dict[str, float]:
+    return find_leg_extremes(rng=np.random.default_rng(seed), settings=settings,
+                             on_iteration=on_step)
+
+
+def _legs_walk_windows(budget: GaitBudget) -> int:
+    return gait_windows(budget) + 2 * (1 + budget.playback_windows)
+
+
+def _offset(progress: Progress | None, before: int, total: int) -> Progress | None:
+    """``progress`` for a later part of a job list: ``before`` steps done, ``total`` overall."""
+    if progress is None:
+        return None
+    report = progress
+
+    def shifted(done: int, _: int) -> None:
+        report(before + done, total)
+
+    return shifted
 
 
 def _leg_terms(evaluation: LegEvaluation) -> dict[str, float]:
@@ -221,11 +371,19 @@ def _leg_terms(evaluation: LegEvaluation) -> dict[str, float]:
 
 
 __all__ = [
+    "EXTREMES_SPSA",
     "FAILURES",
+    "FAILURE_COLUMNS",
+    "FIXED_GAITS",
     "GaitBudget",
     "failure_experiment",
+    "failure_trial",
     "fixed_gait_velocity",
     "gait_trial",
+    "gait_windows",
     "learning_experiment",
+    "leg_extremes_experiment",
     "legs_experiment",
+    "optimize_leg_job",
+    "spread",
 ]

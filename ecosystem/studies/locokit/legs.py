@@ -66,8 +66,10 @@ def optimize_leg(
     objective: Callable[[LegDesign], float] | None = None,
     settings: LegSpsaSettings = LegSpsaSettings(),
     limits: LegLimits = DEFAULT_LEG_LIMITS,
+    on_iteration: Callable[[], None] | None = None,
 ) -> LegOptimization:
-    """SPSA over the six stick lengths from ``start``; ``objective`` defaults to eq. 8."""
+    """SPSA over the six stick lengths from ``start``; ``objective`` defaults to eq. 8;
+    ``on_iteration`` is called after every iteration (progress)."""
     weights = LegFitnessWeights()
     score = objective or (lambda design: evaluate_leg(design, weights, limits).fitness)
     low, high = limits.low_high()
@@ -88,6 +90,8 @@ def optimize_leg(
         curve.append(fitness)
         if fitness > best_fitness:
             best, best_fitness = current, fitness
+        if on_iteration is not None:
+            on_iteration()
     evaluation = evaluate_leg(best, weights, limits)
     return LegOptimization(
         start=start, best=best, start_fitness=start_fitness, best_fitness=best_fitness,
@@ -99,7 +103,7 @@ def optimize_leg(
 
 def find_leg_extremes(
     *, rng: np.random.Generator, settings: LegSpsaSettings = LegSpsaSettings(),
-    limits: LegLimits = DEFAULT_LEG_LIMITS,
+    limits: LegLimits = DEFAULT_LEG_LIMITS, on_iteration: Callable[[], None] | None = None,
 ) -> dict[str, float]:
     """A_max, S_max and L_min of eq. 8 by three separate SPSA runs, one term each (sec. 6.3).
 
@@ -120,7 +124,8 @@ def find_leg_extremes(
             return reference.total_length_mm / e.total_length_mm
         return value
 
-    runs = {name: optimize_leg(rng=rng, objective=term(name), settings=settings, limits=limits)
+    runs = {name: optimize_leg(rng=rng, objective=term(name), settings=settings, limits=limits,
+                               on_iteration=on_iteration)
             for name in ("area", "step", "length")}
     return {
         "area_max_mm2": runs["area"].best_fitness * reference.area_mm2,

@@ -23,6 +23,7 @@ learning on the same persistent robot.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -30,7 +31,7 @@ from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan
 from brains import make_brain
-from brains.hopf import HopfController, HopfSpec
+from brains.hopf import HopfController, HopfSpec, Setpoint
 from ecosystem.sim.episode import EpisodeSettings, Simulation
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import EpisodeRecorder
@@ -71,6 +72,13 @@ the front coupler (the rear crank swings the foot-carrying coupler, the "hip")."
 class GaitSettings:
     """Online gait learning (paper 000 sec. 4-5).
 
+    * ``setpoint``: how the CPG's angle reaches the crank servos (``brains.hopf``): ``"circular"``
+      (the paper's ``arctan`` setpoint, an angle on the circle that the servo reaches the short
+      way) or ``"unwrapped"`` (whole turns counted: a crank that fell behind chases every lost
+      turn at its torque limit, a hidden state the phase shifts do not describe).
+    * ``wrap_phases``: SPSA treats the phase shifts as angles (``learners.spsa`` ``wrap``), so
+      they move through pi = -pi instead of sticking to a bound.
+
     * ``omega_hz``: CPG frequency (0.7 Hz); ``steps_per_reward``: gait steps per reward
       window; the window is ``T = steps_per_reward / omega_hz`` (7.14 s, eq. 7).
     * ``spsa_a``, ``spsa_c``, ``spsa_epsilon``: SPSA gains in unit-box coordinates of the phase
@@ -87,6 +95,8 @@ class GaitSettings:
 
     omega_hz: float = 0.7
     steps_per_reward: int = 5
+    setpoint: Setpoint = "circular"
+    wrap_phases: bool = True
     spsa_a: float = 0.0015
     spsa_c: float = 0.025
     spsa_epsilon: float = 0.05
@@ -113,7 +123,7 @@ def gait_brain(plan: BodyPlan, settings: GaitSettings = GaitSettings()) -> HopfS
     the coupling's unstable equilibrium (sin(pi) = 0) for seconds before it moves away.
     """
     spec = make_brain("hopf", plan, omega_hz=settings.omega_hz, mode="rotate",
-                      initial_phase="locked")
+                      initial_phase="locked", setpoint=settings.setpoint)
     if not isinstance(spec, HopfSpec):
         raise TypeError("make_brain('hopf') must return a brains.hopf.HopfSpec")
     return spec
@@ -147,6 +157,7 @@ class OnlineRobot:
         *,
         initial_phases: tuple[float, ...] = ZERO_GAIT,
         recorder: EpisodeRecorder | None = None,
+        on_window: Callable[[], None] | None = None,
     ):
         self.plan = plan
         self.settings = settings
@@ -157,6 +168,8 @@ class OnlineRobot:
             "getBasePositionAndOrientation", self.simulation.body.body_id)[0][2])
         self.controller: HopfController = self.spec.controller(np.asarray(initial_phases))
         self.recorder = recorder
+        self.on_window = on_window
+        """Called after every window (progress)."""
         self.windows: list[Window] = []
         self.broken = ""
         """Why the physics broke (empty while fine); every later window then gives 0."""
@@ -169,6 +182,12 @@ class OnlineRobot:
         could not fall, and a robot on its back learns nothing about walking.
         """
         vector = np.asarray(phases, dtype=float)
+        velocity = self._window(vector)
+        if self.on_window is not None:
+            self.on_window()
+        return velocity
+
+    def _window(self, vector: np.ndarray) -> float:
         if self.broken:
             self.windows.append(Window(phases=vector, velocity_cm_s=0.0, reason=self.broken))
             return 0.0
@@ -245,7 +264,7 @@ def spsa_for(robot: OnlineRobot, start: np.ndarray, rng: np.random.Generator) ->
     s = robot.settings
     learner = make_learner(
         "spsa", x0=np.asarray(start, dtype=float), bounds=robot.spec.bounds(), rng=rng,
-        a=s.spsa_a, c=s.spsa_c, epsilon=s.spsa_epsilon, gains="fixed",
+        a=s.spsa_a, c=s.spsa_c, epsilon=s.spsa_epsilon, gains="fixed", wrap=s.wrap_phases,
     )
     if not isinstance(learner, SpsaLearner):
         raise TypeError("the spsa learner must be learners.spsa.SpsaLearner")
