@@ -1,10 +1,10 @@
 """``tol locokit``: the LocoKit quadruped experiments of paper 000.
 
-    tol locokit learn   [--trials 5] [--iterations 50] [--playback-windows 6] [--seed 0]
+    tol locokit learn   [--trials 5] [--iterations 100] [--playback-windows 6] [--seed 0]
                         [--workers K] [--rrd OUT] [--json]
-    tol locokit failure [--which hind-leg|knees|both] [--trials 5] [--iterations 50]
-                        [--failure-iterations 40] [--seed 0] [--workers K] [--rrd OUT] [--json]
-    tol locokit legs    [--narrow] [--leg-iterations 200] [--iterations 50] [--seed 0]
+    tol locokit failure [--which hind-leg|knees|both] [--trials 5] [--iterations 100]
+                        [--failure-iterations 50] [--seed 0] [--workers K] [--rrd OUT] [--json]
+    tol locokit legs    [--narrow] [--leg-iterations 200] [--iterations 100] [--seed 0]
                         [--workers K] [--rrd OUT] [--json]
     tol locokit leg-extremes [--leg-iterations 100] [--seed 0] [--json]
 
@@ -44,15 +44,15 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
                          help="robot lives per failure (5)")
     failure.add_argument("--which", choices=("hind-leg", "knees", "both"), default="both",
                          help="which actuators stop (both: one run each)")
-    failure.add_argument("--failure-iterations", type=positive_int, default=40,
-                         help="SPSA iterations after the failure (40)")
+    failure.add_argument("--failure-iterations", type=positive_int, default=50,
+                         help="SPSA iterations after the failure (50)")
     legs = sub.add_parser("legs", help="leg-design optimization (sec. 6.3)")
     legs.add_argument("--narrow", action="store_true",
                       help="add sec. 6.4's narrow legal reachable space to the constraints")
     extremes = sub.add_parser("leg-extremes", help="A_max, S_max, L_min of eq. 8")
     for name, p in (("learn", learn), ("failure", failure), ("legs", legs)):
-        p.add_argument("--iterations", type=positive_int, default=50,
-                       help="SPSA iterations of online learning (50, two 7.14 s windows each)")
+        p.add_argument("--iterations", type=positive_int, default=100,
+                       help="SPSA iterations of online learning (100, two 7.14 s windows each)")
         p.add_argument("--playback-windows", type=positive_int, default=6,
                        help="reward windows of a playback (6)")
         p.add_argument("--rrd", default=None, metavar="OUT",
@@ -106,7 +106,7 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
                                               progress=bar.update)
         budget = lk.GaitBudget(
             iterations=args.iterations, playback_windows=args.playback_windows,
-            failure_iterations=getattr(args, "failure_iterations", 40),
+            failure_iterations=getattr(args, "failure_iterations", 50),
         )
         with open_executor("local", workers=args.workers) as executor:
             if args.experiment == "learn":
@@ -162,11 +162,12 @@ def format_table(result: dict[str, Any]) -> str:
         return "\n".join(lines)
     if kind == "failure":
         lines = ["median [IQR] over the trials (cm/s)",
-                 "failure   trials  before             after(no learning)  after(learning)"
-                 "    after(playback)    recovered"]
+                 "failure   trials  learning           before             after(no learning)"
+                 "  after(learning)    after(playback)    recovered"]
         for r in result["runs"]:
             n = r["before_cm_s"]["n"]
-            lines.append(f"{r['failure']:8s}  {n:6d}  {_spread(r['before_cm_s'])}  "
+            lines.append(f"{r['failure']:8s}  {n:6d}  {_spread(r['learning_cm_s'])}  "
+                         f"{_spread(r['before_cm_s'])}  "
                          f"{_spread(r['after_without_learning_cm_s'])}  "
                          f"{_spread(r['after_learning_cm_s'])}  "
                          f"{_spread(r['after_learned_playback_cm_s'])}  {r['recovered']}/{n}")

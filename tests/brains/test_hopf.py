@@ -122,6 +122,26 @@ def test_rotation_angle_is_atan2_of_the_state() -> None:
     np.testing.assert_allclose(_wrapped(targets[-1] - expected), 0.0, atol=1e-9)
 
 
+def test_circular_setpoint_is_the_equivalent_nearest_the_measured_angle() -> None:
+    unwrapped = _hopf(mode="rotate").controller(np.linspace(-2, 2, 8))
+    circular = _hopf(mode="rotate", setpoint="circular").controller(np.linspace(-2, 2, 8))
+    # a crank one and a half turns behind its setpoint, one slightly ahead, the rest on time
+    angles = np.zeros(8)
+    for _ in range(50):
+        expected = unwrapped.control(DT, Sensors(time_s=0.0, joint_angles_rad=angles,
+                                                 joint_velocities_rad_s=np.zeros(8)))
+        angles = expected.copy()
+        angles[0] += 3 * math.pi - 0.2
+        angles[1] -= 0.1
+        targets = circular.control(DT, Sensors(time_s=0.0, joint_angles_rad=angles,
+                                               joint_velocities_rad_s=np.zeros(8)))
+        assert np.all(np.abs(targets - angles) <= math.pi)
+        np.testing.assert_allclose(_wrapped(targets - expected), 0.0, atol=1e-9)
+    # the lagging crank is sent to the setpoint's nearest equivalent, not three turns on
+    assert targets[0] - angles[0] == pytest.approx(0.2 - math.pi, abs=1e-9)
+    assert targets[1] - angles[1] == pytest.approx(0.1, abs=1e-9)
+
+
 def test_retune_changes_shifts_without_resetting_state() -> None:
     spec = _hopf()
     controller = spec.controller(np.zeros(8))
@@ -149,6 +169,7 @@ def test_locked_start_begins_at_the_shifts() -> None:
         ({"mode": "rotate", "learn_amplitudes": True}, "learn_amplitudes"),
         ({"omega_hz": 50.0}, "omega_hz"),
         ({"initial_phase": "late"}, "initial_phase"),
+        ({"mode": "rotate", "setpoint": "modular"}, "setpoint"),
     ],
 )
 def test_bad_options_are_brain_errors(options: dict[str, object], message: str) -> None:

@@ -18,6 +18,7 @@ from bodies.plan import BodyPlan
 from ecosystem.cli.main import main
 from ecosystem.studies.locokit.experiments import (
     GaitBudget,
+    failure_trial,
     fixed_gait_velocity,
     gait_trial,
     learning_experiment,
@@ -183,3 +184,12 @@ def test_learned_playback_beats_the_zero_start_in_every_trial() -> None:
                                                                    playback_windows=3))
     assert result["playback_beats_zero_start_in_every_trial"]
     assert result["paper_trot_cm_s"] == pytest.approx(result["zero_start_cm_s"], abs=0.5)
+
+
+def test_a_failure_life_starts_with_the_learning_trial_of_the_same_seed() -> None:
+    """``tol locokit failure`` lives begin with exactly ``tol locokit learn``'s trials."""
+    budget = GaitBudget(iterations=2, playback_windows=1, failure_iterations=1)
+    trial = gait_trial(PLAN, seed=2, budget=budget)
+    life = failure_trial(PLAN, "hind-leg", seed=2, budget=budget)
+    assert life["learning_cm_s"] == trial["learning_cm_s"]
+    assert life["before_cm_s"] == trial["playback_cm_s"]

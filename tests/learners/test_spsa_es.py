@@ -9,6 +9,7 @@ import pytest
 from learner_problems import Problem, run_learner, sphere
 
 from learners import make_learner
+from learners.base import LearnerError
 
 SPHERE10 = Problem(
     name="sphere10", function=sphere, dimension=10, bound=5.0, start=3.0, noise=0.01, optimum=0.0
@@ -80,6 +81,20 @@ def test_spsa_clipped_pair_divides_by_the_actual_spread():
     # g_i = (y+ - y-) / (x+_i - x-_i): a / 0.035 on the clipped coordinate, not a / (2 c).
     assert spsa.theta[0] == pytest.approx(0.99 - 0.0005 / 0.035)
     assert spsa.theta[1] == pytest.approx(0.5 + 0.0005 * difference * delta[1] / 0.05)
+
+
+def test_spsa_wrap_moves_an_angle_through_the_end_of_its_range():
+    spsa = unit_learner("spsa", [0.99, 0.01], a=0.0015, c=0.025, wrap=True)
+    plus, minus = spsa.ask()
+    assert np.all((plus >= 0) & (plus < 1) & (minus >= 0) & (minus < 1))
+    delta = np.where(np.isclose(plus, np.remainder([0.99 + 0.025, 0.01 + 0.025], 1.0)), 1.0, -1.0)
+    np.testing.assert_allclose(minus, np.remainder(np.array([0.99, 0.01]) - 0.025 * delta, 1.0))
+    spsa.tell([plus, minus], [1.0, 0.0])  # eq. 4 exactly: (y+ - y-) / (2 c Delta_i)
+    np.testing.assert_allclose(spsa.theta, np.remainder([0.99 + 0.03 * delta[0],
+                                                         0.01 + 0.03 * delta[1]], 1.0))
+    assert not np.allclose(spsa.theta, [1.0, 0.0])  # not stuck on the bounds
+    with pytest.raises(LearnerError, match="wrap"):
+        unit_learner("spsa", [0.5], c=0.3, wrap=True)
 
 
 @pytest.mark.parametrize(

@@ -45,13 +45,13 @@ from ecosystem.studies.locokit.robot import (
 class GaitBudget:
     """Lengths of the gait experiments (SPSA iterations are two reward windows each)."""
 
-    iterations: int = 50
-    """Learning iterations per trial: 50 x 2 x 7.14 s = 11.9 simulated minutes (the robot
-    learned for 20 minutes, converging in about 8)."""
+    iterations: int = 100
+    """Learning iterations per trial: 100 x 2 x 7.14 s = 23.8 simulated minutes (sec. 6.1: the
+    robot learned "for a minimum of 20 minutes until the gait velocity has stabilized")."""
     playback_windows: int = 6
     """Reward windows of a playback (42.9 s), after one window of transition."""
-    failure_iterations: int = 40
-    """Learning iterations after an actuator failure."""
+    failure_iterations: int = 50
+    """Learning iterations after an actuator failure (11.9 simulated minutes)."""
 
 
 def fixed_gait_velocity(
@@ -192,6 +192,7 @@ def failure_trial(
     with OnlineRobot(plan, settings, recorder=recording, on_window=on_step) as robot:
         learner = spsa_for(robot, np.asarray(ZERO_GAIT), rng)
         before_trace = learn_online(robot, learner, budget.iterations)
+        learning = before_trace.learning_velocity()
         theta = before_trace.final_theta
         robot.window(theta)
         before = robot.velocity(theta, windows)
@@ -208,6 +209,7 @@ def failure_trial(
             "failure": failure,
             "locked_joints": [robot.spec.topology.joint_names[i] for i in FAILURES[failure]],
             "seed": seed,
+            "learning_cm_s": learning,
             "before_cm_s": before,
             "after_without_learning_cm_s": after_no_learning,
             "after_learning_cm_s": after_trace.learning_velocity(),
@@ -218,7 +220,7 @@ def failure_trial(
 
 
 FAILURE_COLUMNS: tuple[str, ...] = (
-    "before_cm_s", "after_without_learning_cm_s", "after_learning_cm_s",
+    "learning_cm_s", "before_cm_s", "after_without_learning_cm_s", "after_learning_cm_s",
     "after_learned_playback_cm_s",
 )
 

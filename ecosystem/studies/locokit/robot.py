@@ -97,7 +97,7 @@ class GaitSettings:
     steps_per_reward: int = 5
     setpoint: Setpoint = "circular"
     wrap_phases: bool = True
-    spsa_a: float = 0.0015
+    spsa_a: float = 0.0006
     spsa_c: float = 0.025
     spsa_epsilon: float = 0.05
     loop_erp: float = 0.8
