@@ -193,3 +193,21 @@ def test_a_failure_life_starts_with_the_learning_trial_of_the_same_seed() -> Non
     life = failure_trial(PLAN, "hind-leg", seed=2, budget=budget)
     assert life["learning_cm_s"] == trial["learning_cm_s"]
     assert life["before_cm_s"] == trial["playback_cm_s"]
+
+
+@pytest.mark.slow
+def test_tol_locokit_failure_is_the_same_on_one_or_two_workers_and_shows_progress(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = ["locokit", "failure", "--which", "hind-leg", "--trials", "2", "--iterations", "1",
+            "--failure-iterations", "1", "--playback-windows", "1", "--json"]
+    results = []
+    for workers in ("1", "2"):
+        assert main([*argv, "--workers", workers]) == 0
+        captured = capsys.readouterr()
+        results.append(json.loads(captured.out))
+        assert "locokit failure" in captured.err and "20/20" in captured.err
+    assert results[0] == results[1]
+    run = results[0]["runs"][0]
+    assert [t["seed"] for t in run["trials"]] == [0, 1]
+    assert run["before_cm_s"]["n"] == 2 and 0 <= run["recovered"] <= 2
