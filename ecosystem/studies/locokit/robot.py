@@ -2,8 +2,8 @@
 
 The quadruped (:func:`bodies.locokit.quadruped_plan`) is driven by the Hopf CPG of ``brains.hopf``
 (``make_brain("hopf", plan, omega_hz=0.7, mode="rotate")``: eight motor oscillators coupled to a
-central clock, continuous rotation ``Theta = atan2(x, y)`` unwrapped). SPSA (``learners.spsa``,
-fixed gains) optimizes the eight phase shifts from all zeros. Learning is *online and
+central clock, continuous rotation ``Theta = atan2(x, y)``, an angle on the circle that the crank
+servos reach the short way). SPSA (``learners.spsa``, fixed gains, phases wrapping) optimizes the eight phase shifts from all zeros. Learning is *online and
 life-long*, as on the robot: one persistent :class:`ecosystem.sim.episode.Simulation`, never
 reset; every SPSA candidate is simply switched in and run for ``T = 5 / omega`` seconds (five
 steps, eq. 7), and its reward is ``|p(t+T) - p(t)| / T`` (horizontal distance; cm/s) measured on
@@ -82,9 +82,11 @@ class GaitSettings:
     * ``omega_hz``: CPG frequency (0.7 Hz); ``steps_per_reward``: gait steps per reward
       window; the window is ``T = steps_per_reward / omega_hz`` (7.14 s, eq. 7).
     * ``spsa_a``, ``spsa_c``, ``spsa_epsilon``: SPSA gains in unit-box coordinates of the phase
-      shifts (one unit = the range [-pi, pi], a full cycle). ``c = 0.025`` is +-9 degrees and
-      ``a = 0.0015`` moves a phase 10.8 degrees per 1 cm/s velocity difference, as in sec. 5.2;
-      ``epsilon = 0.05`` caps a step at 18 degrees.
+      shifts (one unit = the range [-pi, pi], a full cycle). ``c = 0.025`` is +-9 degrees, as in
+      sec. 5.2. The paper set ``a = 0.0015`` so that a *typical* velocity difference (1 cm/s on
+      its robot) moves a phase 10.8 degrees; the typical difference here is about 2.5 times
+      larger (``benchmarks/locokit_diagnostics.py``), so the same rule gives ``a = 0.0006``
+      (with 0.0015 SPSA walks off even the trot). ``epsilon = 0.05`` caps a step at 18 degrees.
     * ``episode``: physics settings of the persistent simulation (its ``seconds`` is unused).
     * ``loop_erp``: Bullet's error-reduction parameter for the knee loop constraints (set with
       ``setPhysicsEngineParameter(erp=...)`` on the robot's world after building; per-constraint
