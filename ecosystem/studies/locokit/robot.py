@@ -3,7 +3,8 @@
 The quadruped (:func:`bodies.locokit.quadruped_plan`) is driven by the Hopf CPG of ``brains.hopf``
 (``make_brain("hopf", plan, omega_hz=0.7, mode="rotate")``: eight motor oscillators coupled to a
 central clock, continuous rotation ``Theta = atan2(x, y)``, an angle on the circle that the crank
-servos reach the short way). SPSA (``learners.spsa``, fixed gains, phases wrapping) optimizes the eight phase shifts from all zeros. Learning is *online and
+servos reach the short way). SPSA (``learners.spsa``, fixed gains, phases wrapping) optimizes
+the eight phase shifts from all zeros. Learning is *online and
 life-long*, as on the robot: one persistent :class:`ecosystem.sim.episode.Simulation`, never
 reset; every SPSA candidate is simply switched in and run for ``T = 5 / omega`` seconds (five
 steps, eq. 7), and its reward is ``|p(t+T) - p(t)| / T`` (horizontal distance; cm/s) measured on
