@@ -4,9 +4,11 @@
            [--seeds 1 2 3 4 5] [--generations N] [--episodes 300]
 
 Writes ``benchmarks/results/hexapod_<part>.json`` (every run, and the median and interquartile
-range over the seeds) and the plots: ``hexapod_automaton_random.png`` and
-``hexapod_automaton_phase-locking.png`` (the GA from random tables, and from the phase-locking
-table),
+range over the seeds) and the plots: ``hexapod_automaton_random.png``,
+``hexapod_automaton_random-eq1-only.png`` and ``hexapod_automaton_phase-locking.png`` (eq. 1 of
+the GA's best per generation from random tables with the stepping tie-break, from random
+tables on eq. 1 alone, and from the phase-locking table; the automaton part also counts the
+random tables that have any tripod cycle),
 ``hexapod_ga_convergence.png`` (best and mean per generation, paper Fig. 4),
 ``hexapod_coop_q_odometer.png`` (Fig. 6) and ``hexapod_coop_q_gaits.png`` (Fig. 7: four 100-step
 gait diagrams of the first seed). Wall times include the load of other processes on the machine.
@@ -32,7 +34,8 @@ def spread(values: list[float]) -> dict[str, float]:
 
 
 def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
-    """The GA from random tables (the paper's protocol), and from the phase-locking table."""
+    """The GA from random tables (the paper's protocol) with and without the stepping
+    tie-break, and from the phase-locking table; the census of tripod cycles."""
     from dataclasses import replace
 
     from brains.ca_tables import phase_locking_table
@@ -40,28 +43,53 @@ def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
     from ecosystem.studies.hexapod.gait_plot import plot_convergence
 
     settings = AutomatonSettings(generations=generations)
-    starts = {"random": settings, "phase-locking": replace(
-        settings, start_table=tuple(int(v) for v in phase_locking_table()))}
+    starts = {"random": settings, "random-eq1-only": replace(settings, shaping="none"),
+              "phase-locking": replace(
+                  settings, start_table=tuple(int(v) for v in phase_locking_table()))}
     report: dict[str, Any] = {"settings": {k: v for k, v in vars(settings).items()
                                            if k != "start_table"},
-                              "phase_locking_table_fitness": _eq1(None, settings)}
+                              "phase_locking_table_fitness": _eq1(None, settings),
+                              "census": tripod_census(CENSUS_TABLES, seed=0)}
     for name, chosen in starts.items():
         runs = [evolve_tripod(chosen, seed) for seed in seeds]
         plot_convergence(RESULTS / f"hexapod_automaton_{name}.png",
                          [(r.seed, r.best_per_generation, r.mean_per_generation) for r in runs],
-                         "selection fitness (eq. 1 + graded)", f"pure automaton GA, {name} start")
-        rows = [{"seed": r.seed, "best_selection_fitness": r.best_fitness,
-                 "best_tripod_fitness": _eq1(r.best_table, settings),
-                 "generation_reached": r.generation_reached, "evaluations": r.evaluations,
-                 "wall_s": r.wall_s, "best_table": [int(v) for v in r.best_table]}
+                         "eq. 1 (fraction of the 4096 starts)",
+                         f"pure automaton GA, {name} start, shaping {chosen.shaping}")
+        rows: list[dict[str, Any]] = [{"seed": r.seed, "best_tripod_fitness": r.best_fitness,
+                 "generation_reached": r.generation_reached,
+                 "first_tripod_generation": r.first_tripod_generation,
+                 "evaluations": r.evaluations, "wall_s": r.wall_s,
+                 "best_per_generation": r.best_per_generation,
+                 "best_table": [int(v) for v in r.best_table]}
                 for r in runs]
         report[name] = {
+            "shaping": chosen.shaping,
             "runs": rows,
             "tripod_fitness": spread([r["best_tripod_fitness"] for r in rows]),
             "generation_reached": spread([r["generation_reached"] for r in rows]),
+            "first_tripod_generation": spread([r["first_tripod_generation"] for r in rows]),
             "wall_s_per_run": spread([r["wall_s"] for r in rows]),
         }
     return report
+
+
+CENSUS_TABLES = 100_000
+"""Random 4-zone tables the census draws."""
+
+
+def tripod_census(n_tables: int, seed: int) -> dict[str, Any]:
+    """How many of ``n_tables`` uniform random 4-zone tables have any tripod cycle."""
+    from brains.automaton import discretization
+    from ecosystem.studies.hexapod.stepping import has_tripod_cycle
+
+    disc, rng, found, batch = discretization("4-zone"), np.random.default_rng(seed), 0, 10_000
+    for done in range(0, n_tables, batch):
+        tables = rng.integers(0, disc.n_outputs, size=(min(batch, n_tables - done),
+                                                       disc.table_size))
+        found += int(has_tripod_cycle(tables, disc).sum())
+    return {"random_tables": n_tables, "seed": seed, "with_a_tripod_cycle": found,
+            "period_4_tripod_probability": 4.0**-12}
 
 
 def _eq1(table: np.ndarray | None, settings: Any) -> float:
@@ -71,7 +99,7 @@ def _eq1(table: np.ndarray | None, settings: Any) -> float:
 
     disc = discretization(settings.discretization)
     chosen = phase_locking_table(disc.name) if table is None else table
-    return float(tripod_fitness(chosen, disc, settings.steps)[0][0])
+    return float(tripod_fitness(chosen, disc, settings.steps)[0])
 
 
 def tripod() -> dict[str, Any]:

@@ -1,15 +1,16 @@
 """``tol hexapod``: the hexapod experiments of paper 002 (Barfoot, Earon, D'Eleuterio 2006).
 
-    tol hexapod automaton [--seed 0] [--generations 150] [--start random|phase-locking] [--json]
+    tol hexapod automaton [--seed 0] [--generations 150] [--start random|phase-locking]
+                          [--shaping stepping|none] [--json]
     tol hexapod tripod    [--json]
     tol hexapod ga        [--seed 0] [--generations 23] [--population 50] [--rrd OUT] [--json]
     tol hexapod coop-q    [--seed 0] [--episodes 300] [--rrd OUT] [--json]
 
 ``automaton``: the pure automaton experiment (sec. 4): the GA (P 50, K 15, pm 0.005) on the
 fraction of the 4096 initial configurations that reach the tripod within 50 steps
-(``tripod_fitness``; the GA selects on it plus its graded form, ``selection_fitness``, see
-:mod:`ecosystem.studies.hexapod.automaton`), from random tables or from the hand-designed
-phase-locking table (``--start phase-locking``). ``tripod``:
+(``tripod_fitness``, eq. 1; ties broken by the stepping credit, ``--shaping none``: eq. 1
+alone, see :mod:`ecosystem.studies.hexapod.automaton`), from random tables or from the
+hand-designed phase-locking table (``--start phase-locking``). ``tripod``:
 the hand-designed tripod's forward travel in a 30-step trial. ``ga``: the GA on the simulated
 hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q-learning on it
 (sec. 7; 300 episodes of 10 steps). ``--json``: the numbers, ``curve`` (the GA's best
@@ -41,6 +42,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     automaton.add_argument("--start", choices=("random", "phase-locking"), default="random",
                            help="first generation: random tables (the paper) or the "
                                 "phase-locking table and its mutants")
+    automaton.add_argument("--shaping", choices=("stepping", "none"), default="stepping",
+                           help="ties in eq. 1 broken by the stepping credit (default) or not")
     tripod = sub.add_parser("tripod", help="the hand-designed tripod's trial")
     ga = sub.add_parser("ga", help="GA on the simulated hexapod (sec. 5)")
     ga.add_argument("--generations", type=positive_int, default=23, help="generations (23)")
@@ -76,18 +79,16 @@ def automaton(args: argparse.Namespace) -> dict[str, Any]:
     from ecosystem.studies.hexapod.automaton import AutomatonSettings, evolve_tripod
 
     start = tuple(int(v) for v in phase_locking_table()) if args.start != "random" else ()
-    settings = AutomatonSettings(generations=args.generations, start_table=start)
+    settings = AutomatonSettings(generations=args.generations, start_table=start,
+                                 shaping=args.shaping)
     with StderrProgress(settings.generations, head="automaton GA") as bar:
         result = evolve_tripod(settings, args.seed,
                                progress=lambda g, best: bar.show(g, best=f"{best:.4f}"))
-    from brains.automaton import discretization
-    from ecosystem.studies.hexapod.automaton import tripod_fitness
-
-    disc = discretization(settings.discretization)
-    eq1 = float(tripod_fitness(result.best_table, disc, settings.steps)[0][0])
     return {"experiment": "automaton", "seed": args.seed, "start": args.start,
-            "tripod_fitness": eq1, "selection_fitness": result.best_fitness,
-            "generation_reached": result.generation_reached, "evaluations": result.evaluations,
+            "shaping": args.shaping, "tripod_fitness": result.best_fitness,
+            "generation_reached": result.generation_reached,
+            "first_tripod_generation": result.first_tripod_generation,
+            "evaluations": result.evaluations,
             "wall_s": round(result.wall_s, 3), "best_per_generation": result.best_per_generation,
             "mean_per_generation": result.mean_per_generation,
             "best_table": [int(v) for v in result.best_table]}

@@ -50,8 +50,8 @@ def test_the_hand_tripod_of_the_binary_model_is_a_tripod_from_its_stance():
 
 
 def test_symmetric_starts_bound_the_fitness():
-    fitness, graded = tripod_fitness(phase_locking_table("4-zone"), FOUR, 50)
-    assert 0.0 < fitness[0] <= 1.0 - 4**3 / 4**6 and graded[0] >= fitness[0]
+    fitness = tripod_fitness(phase_locking_table("4-zone"), FOUR, 50)
+    assert 0.0 < fitness[0] <= 1.0 - 4**3 / 4**6
 
 
 def test_the_automaton_ga_repeats_from_its_seed():

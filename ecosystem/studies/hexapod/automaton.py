@@ -7,14 +7,15 @@ emerged after T = 50 synchronous updates. The best possible value with shared le
 is 1 - S^3 / S^6 = 0.984375: the S^3 left-right symmetric configurations stay symmetric under
 identical pair controllers and a tripod is not symmetric (the paper's phi_tripod reaches 0.984).
 
-Search: the GA (:class:`learners.table_ga.TableGA`) selects on eq. 1 plus the mean of the graded
-:func:`~ecosystem.studies.hexapod.tripod.tripod_score` (in [0, 2], and 2 exactly where every
-initial configuration reaches the tripod). Eq. 1 alone is 0 for every random table (the legs of
-a tripod set must agree at every step of a cycle: a random table almost never makes them), so
-a GA on it alone has nothing to climb; the graded part gives partial credit on the way. From
-random tables the GA still stays at eq. 1 = 0 (README); started from the hand-designed
-phase-locking table (:func:`brains.ca_tables.phase_locking_table`, eq. 1 = 0.19) it reaches
-the maximum, 0.984375.
+Search: the GA (:class:`learners.table_ga.TableGA`, the paper's P, G, K, pm) selects on eq. 1
+first. Eq. 1 is 0 for all but about 6e-8 of random tables (no tripod cycle at all, see
+:mod:`ecosystem.studies.hexapod.stepping`), so on eq. 1 alone (``shaping="none"``) the GA
+has nothing to climb and stays at 0. With ``shaping="stepping"`` (the default) ties in eq. 1
+are broken by :func:`~ecosystem.studies.hexapod.stepping.stepping_credit` (in [0, 1]): the
+selection value is ``eq1 + credit / (2 I)``, and eq. 1 moves in steps of 1 / I, so a table
+with a higher eq. 1 always ranks first. The number reported is eq. 1 alone, of the best table.
+From random tables the GA first makes legs step on from the stance configurations, falls on a
+tripod cycle, and from then on climbs on eq. 1 itself (README).
 
 Speed: a table's whole transition map over the I configurations is computed once
 (:func:`transition_maps`, vectorized over the population), then every initial configuration is
@@ -30,8 +31,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from brains.automaton import N_LEGS, Discretization, all_configurations, discretization, step_states
-from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle, tripod_score
+from brains.automaton import (
+    N_LEGS,
+    AutomatonError,
+    Discretization,
+    all_configurations,
+    discretization,
+    step_states,
+)
+from ecosystem.studies.hexapod.stepping import stepping_credit
+from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle
 from learners import make_learner
 from learners.table_ga import TableGA
 
@@ -48,6 +57,17 @@ class AutomatonSettings:
     mutation_rate: float = 0.005
     start_table: tuple[int, ...] = ()
     """A table the first generation starts from (x0 and its mutants); empty: random tables."""
+    shaping: str = "stepping"
+    """How ties in eq. 1 are broken: ``"stepping"`` (the stepping credit) or ``"none"``."""
+
+    def __post_init__(self) -> None:
+        if self.shaping not in SHAPINGS:
+            raise AutomatonError(
+                f"unknown shaping {self.shaping!r} (known: {', '.join(SHAPINGS)})")
+
+
+SHAPINGS: tuple[str, ...] = ("stepping", "none")
+"""The tie-breakers of :class:`AutomatonSettings`."""
 
 
 def encode(states: np.ndarray, disc: Discretization) -> np.ndarray:
@@ -65,15 +85,10 @@ def transition_maps(tables: np.ndarray, disc: Discretization) -> np.ndarray:
     return encode(step_states(tables, states, disc), disc)
 
 
-def tripod_fitness(
-    tables: np.ndarray, disc: Discretization, steps: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 1 for each of the (P, table_size) ``tables``, and its graded form.
-
-    Returns (fitness, graded), both (P,): the fraction of initial configurations from which the
-    tripod has emerged after ``steps`` updates, and the mean of
-    :func:`~ecosystem.studies.hexapod.tripod.tripod_score` over them (1 exactly where the
-    fitness is 1). Each table's distinct configurations at step ``steps`` are judged once.
+def tripod_fitness(tables: np.ndarray, disc: Discretization, steps: int) -> np.ndarray:
+    """Eq. 1 for each of the (P, table_size) ``tables``: (P,) fractions of initial
+    configurations from which the tripod has emerged after ``steps`` updates. Each table's
+    distinct configurations at step ``steps`` are judged once.
     """
     tables = np.atleast_2d(np.asarray(tables, dtype=np.int64))
     maps = transition_maps(tables, disc)
@@ -81,7 +96,7 @@ def tripod_fitness(
     codes = np.broadcast_to(np.arange(maps.shape[1]), maps.shape).copy()
     for _ in range(steps):
         codes = np.take_along_axis(maps, codes, axis=1)
-    fitness, graded = np.empty(len(tables)), np.empty(len(tables))
+    fitness = np.empty(len(tables))
     for p, (table_map, final) in enumerate(zip(maps, codes, strict=True)):
         distinct, inverse = np.unique(final, return_inverse=True)
         window = [distinct]
@@ -89,8 +104,18 @@ def tripod_fitness(
             window.append(table_map[window[-1]])
         states = configs[np.stack(window)]                      # (L + 1, distinct, 6)
         fitness[p] = tripod_on_cycle(states, disc)[inverse].mean()
-        graded[p] = tripod_score(states, disc)[inverse].mean()
-    return fitness, graded
+    return fitness
+
+
+def selection_fitness(
+    tables: np.ndarray, disc: Discretization, steps: int, shaping: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """(eq. 1, the value the GA ranks by) for each of ``tables`` (module doc)."""
+    fitness = tripod_fitness(tables, disc, steps)
+    if shaping == "none":
+        return fitness, fitness
+    ties = stepping_credit(tables, disc) / (2 * disc.n_states**N_LEGS)
+    return fitness, fitness + ties
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -99,11 +124,16 @@ class AutomatonResult:
 
     seed: int
     best_fitness: float
+    """Eq. 1 of the best table."""
     best_table: np.ndarray
     generation_reached: int
-    """First generation (0-based) whose best member had the final best fitness."""
+    """First generation (0-based) whose best member had the final best eq. 1."""
     best_per_generation: list[float] = field(default_factory=list)
+    """Eq. 1 of the best table so far, per generation."""
     mean_per_generation: list[float] = field(default_factory=list)
+    """Mean eq. 1 of the tables evaluated in each generation."""
+    first_tripod_generation: int = -1
+    """First generation with eq. 1 > 0 (-1: never)."""
     evaluations: int = 0
     wall_s: float = 0.0
 
@@ -126,28 +156,37 @@ def evolve_tripod(
         mutation_rate=settings.mutation_rate, start_from_x0=bool(settings.start_table),
     )
     assert isinstance(learner, TableGA)
+    bests: list[float] = []
+    means: list[float] = []
     for generation in range(settings.generations):
         batch = learner.ask()
-        fitness, graded = tripod_fitness(np.stack(batch), disc, settings.steps)
-        learner.tell(batch, graded + fitness)
+        fitness, selection = selection_fitness(np.stack(batch), disc, settings.steps,
+                                               settings.shaping)
+        learner.tell(batch, [float(v) for v in selection])
+        bests.append(max([float(fitness.max()), *bests[-1:]]))
+        means.append(float(fitness.mean()))
         if progress is not None:
-            progress(generation + 1, learner.history[-1].best)
+            progress(generation + 1, bests[-1])
     best = learner.best
     assert best is not None
-    bests = [g.best for g in learner.history]
+    best_table = np.asarray(best.parameters)
+    best_fitness = float(tripod_fitness(best_table, disc, settings.steps)[0])
     return AutomatonResult(
-        seed=seed, best_fitness=best.fitness, best_table=np.asarray(best.parameters),
+        seed=seed, best_fitness=best_fitness, best_table=best_table,
         generation_reached=bests.index(max(bests)), best_per_generation=bests,
-        mean_per_generation=[g.mean for g in learner.history],
+        mean_per_generation=means,
+        first_tripod_generation=next((g for g, b in enumerate(bests) if b > 0), -1),
         evaluations=learner.evaluations, wall_s=time.perf_counter() - started,
     )
 
 
 __all__ = [
+    "SHAPINGS",
     "AutomatonResult",
     "AutomatonSettings",
     "encode",
     "evolve_tripod",
+    "selection_fitness",
     "transition_maps",
     "tripod_fitness",
 ]
