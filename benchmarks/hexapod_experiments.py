@@ -88,8 +88,51 @@ def tripod_census(n_tables: int, seed: int) -> dict[str, Any]:
         tables = rng.integers(0, disc.n_outputs, size=(min(batch, n_tables - done),
                                                        disc.table_size))
         found += int(has_tripod_cycle(tables, disc).sum())
+    cycles = tripod_cycles(disc)
+    chances = [_chance(cycle) for cycle in cycles]
     return {"random_tables": n_tables, "seed": seed, "with_a_tripod_cycle": found,
-            "period_4_tripod_probability": 4.0**-12}
+            "tripod_cycles": len(cycles), "largest_cycle_probability": max(chances),
+            "union_bound_probability": sum(chances)}
+
+
+def tripod_cycles(disc: Any) -> list[tuple[tuple[int, int], ...]]:
+    """Every tripod cycle, as (set 1 zone, set 2 zone) steps, each listed once."""
+    from ecosystem.studies.hexapod.tripod import is_tripod_cycle
+
+    following = disc.next_in_cycle()
+    found: set[tuple[tuple[int, int], ...]] = set()
+
+    def as_rows(path: list[tuple[int, int]]) -> np.ndarray:
+        rows = np.zeros((len(path), 6), dtype=np.int64)
+        for i, (a, b) in enumerate(path):
+            rows[i, [0, 3, 4]], rows[i, [1, 2, 5]] = a, b
+        return rows
+
+    def extend(path: list[tuple[int, int]]) -> None:
+        a, b = path[-1]
+        for step in {(x, y) for x in (a, following[a]) for y in (b, following[b])} - {(a, b)}:
+            nxt = (int(step[0]), int(step[1]))
+            if nxt == path[0] and is_tripod_cycle(as_rows(path), disc):
+                found.add(tuple(path))
+            elif nxt not in path and nxt > path[0]:      # each cycle from its least step
+                extend([*path, nxt])
+
+    for a in range(disc.n_states):
+        for b in range(disc.n_states):
+            extend([(a, b)])
+    return sorted(found)
+
+
+def _chance(cycle: tuple[tuple[int, int], ...]) -> float:
+    """Probability that a uniform random 4-zone table makes ``cycle``: at step (a, b) set 1's
+    three tables must agree on its next zone at inputs (a, b), set 2's at (b, a)."""
+    wanted: dict[tuple[int, int], int] = {}
+    for i, (a, b) in enumerate(cycle):
+        after = cycle[(i + 1) % len(cycle)]
+        for key, zone in (((a, b), after[0]), ((b, a), after[1])):
+            if wanted.setdefault(key, zone) != zone:
+                return 0.0
+    return float(4.0 ** (-3 * len(wanted)))
 
 
 def _eq1(table: np.ndarray | None, settings: Any) -> float:

@@ -48,6 +48,14 @@ def test_each_leg_reads_its_own_slot_of_its_table():
     assert table_indices(np.array([0, 1, 2, 0, 0, 0]), disc)[0] == 6
 
 
+def test_mirrored_configurations_make_the_pair_legs_read_each_others_entries():
+    disc = discretization("4-zone")
+    configs = all_configurations(disc)
+    mirror = [1, 0, 3, 2, 5, 4]                    # swap left and right
+    indices, mirrored = table_indices(configs, disc), table_indices(configs[:, mirror], disc)
+    assert np.array_equal(mirrored, indices[:, mirror])
+
+
 def test_population_update_equals_one_table_at_a_time():
     disc = discretization("4-zone")
     rng = np.random.default_rng(0)
