@@ -21,6 +21,7 @@ from typing import Any
 
 from ecosystem.cli.arguments import positive_int, seed
 from ecosystem.cli.errors import UserError
+from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
 
 EPISODE_S = 10.0
@@ -82,7 +83,20 @@ def _learn(args: argparse.Namespace) -> dict[str, Any]:
                             first_seed=args.first_seed)
     episodes = budget.surrogate_evaluations + 2 * budget.seeds * budget.hillclimb_evaluations
     announce_work("biped", episodes=episodes, episode_s=EPISODE_S)
-    return {"experiment": "learn", **compare_learners(budget)}
+    # an estimate (hill climbs stop early, a learner's last batch may overrun its budget, Table
+    # II adds three): the bar never passes it before the end, and is completed there
+    total = episodes + 3
+    best = float("-inf")
+    with StderrProgress(total, head="biped learn", count_label="episodes") as bar:
+
+        def show(count: int, fitness: float) -> None:
+            nonlocal best
+            best = max(best, fitness)
+            bar.show(min(count, total - 1), best=f"{best:.4f}")
+
+        result = compare_learners(budget, on_evaluation=show)
+        bar.show(total)
+    return {"experiment": "learn", **result}
 
 
 def format_result(result: dict[str, Any]) -> str:

@@ -86,3 +86,15 @@ def test_learn_the_pattern_with_the_walk_fitness(capsys) -> None:
     assert code == 0 and len(report["curve"]) == 3
     assert len(report["best_parameters"]) == 4
     assert "stability" in report["best_outcome"]["terms"]
+
+
+def test_the_experiments_evaluator_reports_every_episode_for_progress() -> None:
+    from ecosystem.studies.biped.experiments import Evaluator
+
+    seen: list[tuple[int, float]] = []
+    short = EpisodeSettings(seconds=1.0, fitness="walk")
+    with Evaluator(short, on_evaluation=lambda count, fitness: seen.append((count, fitness))) as ev:
+        first = ev.fitness(np.asarray(HAND_TUNED))
+        ev.fitness(np.asarray(HAND_TUNED))
+    assert [count for count, _ in seen] == [1, 2]
+    assert seen[0][1] == first == seen[1][1]

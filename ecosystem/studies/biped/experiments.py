@@ -46,7 +46,9 @@ class LearningBudget:
 class Evaluator:
     """Patterns -> outcomes of the walk fitness on the biped, in one reused world."""
 
-    def __init__(self, settings: EpisodeSettings = EPISODE) -> None:
+    def __init__(self, settings: EpisodeSettings = EPISODE,
+                 on_evaluation: Callable[[int, float], None] | None = None) -> None:
+        """``on_evaluation(count, fitness)`` is called after every evaluation (progress)."""
         self.plan: BodyPlan = reference_plan("biped")
         brain = make_brain("walking-engine", self.plan)
         assert isinstance(brain, WalkingEngineSpec)
@@ -54,11 +56,15 @@ class Evaluator:
         self.settings = settings
         self._world = World(settings.world, timestep_s=settings.timestep_s)
         self.count = 0
+        self.on_evaluation = on_evaluation
 
     def outcome(self, pattern: np.ndarray) -> Outcome:
         self.count += 1
         controller = self.brain.controller(np.asarray(pattern, dtype=float))
-        return run_episode(self.plan, controller, self.settings, world=self._world)
+        outcome = run_episode(self.plan, controller, self.settings, world=self._world)
+        if self.on_evaluation is not None:
+            self.on_evaluation(self.count, float(outcome.fitness))
+        return outcome
 
     def fitness(self, pattern: np.ndarray) -> float:
         return float(self.outcome(pattern).fitness)
@@ -183,9 +189,13 @@ def spread(values: list[float]) -> dict[str, float]:
     return {"median": float(median), "q1": float(q1), "q3": float(q3)}
 
 
-def compare_learners(budget: LearningBudget = LearningBudget()) -> dict[str, Any]:
-    """Figs. 4 and 6 and Table II in simulation (module doc)."""
-    with Evaluator() as evaluator:
+def compare_learners(
+    budget: LearningBudget = LearningBudget(),
+    on_evaluation: Callable[[int, float], None] | None = None,
+) -> dict[str, Any]:
+    """Figs. 4 and 6 and Table II in simulation (module doc); ``on_evaluation(count,
+    fitness)`` after every episode."""
+    with Evaluator(on_evaluation=on_evaluation) as evaluator:
         surrogate = surrogate_run(evaluator, budget)
         target = surrogate["fitness_at_reference"]
         climbs = {start: hillclimb_runs(evaluator, budget, target, start)
