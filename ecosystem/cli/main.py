@@ -29,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "evolve": ("evolve", "run a population (the Triangle of Life)"),
     "replay": ("evolve", "re-simulate a stored individual and record it"),
     "report": ("evolve", "summarize a run: table, plots, JSON"),
+    "replicate": ("replicate", "run an experiment over many seeds and a grid of settings"),
     "arena": ("arena", "a population living in one arena: born, learning, mating (paper 001)"),
     "locokit": ("locokit", "LocoKit quadruped experiments (paper 000)"),
 }
