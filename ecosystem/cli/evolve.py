@@ -1,4 +1,5 @@
-"""``tol evolve``, ``tol replay`` and ``tol report``: population runs and what they left.
+"""``tol evolve`` and ``tol replay``: population runs and what they left; the report of one run
+(``tol report RUN``, parsed by :mod:`ecosystem.cli.report`).
 
     tol evolve [CONFIG] [--run DIR] [--resume] [--inheritance darwinian|baldwinian|lamarckian]
                [--workers K] [--executor local|dask] [--scheduler ADDR] [--seed S]
@@ -33,19 +34,13 @@ from ecosystem.experiment.config import INHERITANCE_MODES, EvolveConfig
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     if command == "evolve":
         _evolve_arguments(parser)
-    elif command == "replay":
+    else:
         parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
         parser.add_argument("--individual", type=record_id, required=True, metavar="ID",
                             help="id of the stored individual")
         parser.add_argument("--rrd", type=Path, default=None,
                             help="recording to write (default RUN/individual-ID.rrd)")
         parser.add_argument("--json", action="store_true", help="print one JSON object")
-    else:
-        parser.add_argument("run", metavar="RUN", type=Path, help="run directory")
-        parser.add_argument("--png", type=Path, default=None,
-                            help="fitness plot to write (default RUN/fitness.png)")
-        parser.add_argument("--json", action="store_true",
-                            help="print one JSON object (individuals, generations) instead")
 
 
 def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
@@ -71,9 +66,7 @@ def _evolve_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.command == "evolve":
         return run_evolve(args)
-    if args.command == "replay":
-        return run_replay(args)
-    return run_report(args)
+    return run_replay(args)
 
 
 # ----------------------------------------------------------------------------- evolve
@@ -286,6 +279,7 @@ def run_replay(args: argparse.Namespace) -> int:
 
 
 def run_report(args: argparse.Namespace) -> int:
+    """``tol report`` of one run (``args.run``, ``args.png``, ``args.json``)."""
     from ecosystem.experiment.arena_store import is_arena_run
     from ecosystem.experiment.store import open_run
     from ecosystem.runs.report import plot_fitness, print_table, run_summary

@@ -28,7 +28,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "learn": ("learn", "let a body learn to walk (infancy) with one learner"),
     "evolve": ("evolve", "run a population (the Triangle of Life)"),
     "replay": ("evolve", "re-simulate a stored individual and record it"),
-    "report": ("evolve", "summarize a run: table, plots, JSON"),
+    "report": ("report", "summarize a run, or several runs and sweeps: tables, plots, JSON"),
     "replicate": ("replicate", "run an experiment over many seeds and a grid of settings"),
     "arena": ("arena", "a population living in one arena: born, learning, mating (paper 001)"),
     "locokit": ("locokit", "LocoKit quadruped experiments (paper 000)"),

@@ -67,7 +67,7 @@ class SweepPlan:
 
     def groups(self) -> list[tuple[str, dict[str, Any]]]:
         """Each group's name and keys, in grid order (the first axis varies slowest)."""
-        names = _short_names([axis.key for axis in self.grid])
+        names = short_key_names([axis.key for axis in self.grid])
         groups = []
         for values in itertools.product(*(axis.values for axis in self.grid)):
             keys = {axis.key: value for axis, value in zip(self.grid, values, strict=True)}
@@ -217,7 +217,7 @@ def _value(raw: str) -> Any:
         raise SweepError("--grid: value nested too deep") from None
 
 
-def _short_names(keys: Sequence[str]) -> dict[str, str]:
+def short_key_names(keys: Sequence[str]) -> dict[str, str]:
     """Each key's last part, or the whole key where two keys share their last part."""
     last = [key.rsplit(".", 1)[-1] for key in keys]
     return {key: (short if last.count(short) == 1 else key)
@@ -243,4 +243,5 @@ __all__ = [
     "continued",
     "parse_grid_axis",
     "parse_seeds",
+    "short_key_names",
 ]
