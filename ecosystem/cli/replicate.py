@@ -70,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
 
     def finished(outcome: Any) -> None:
         outcomes.append(outcome)
-        print(_outcome_line(len(outcomes), total, outcome), file=sys.stderr, flush=True)
+        print(_outcome_line(len(outcomes), total, outcome, plan.kind), file=sys.stderr,
+              flush=True)
 
     with open_executor(kind, workers=None if scheduler else workers,
                        scheduler=scheduler) as executor:
@@ -142,19 +143,20 @@ def _execution(args: argparse.Namespace, plan: Any) -> tuple[str, int | None, st
         kind, workers, scheduler = execution.executor, execution.workers, execution.scheduler
     else:
         kind, workers, scheduler = "local", default_workers(), ""
-    scheduler = args.scheduler or scheduler or None
+    address: str | None = args.scheduler or scheduler or None
     if args.executor is not None:
         kind = args.executor
     elif args.scheduler is not None:
         kind = "dask"
-    return kind, args.workers or workers, scheduler
+    return kind, args.workers or workers, address
 
 
-def _outcome_line(count: int, total: int, outcome: Any) -> str:
+def _outcome_line(count: int, total: int, outcome: Any, kind: str) -> str:
     group = f"{outcome.run.group} " if outcome.run.group else ""
     best = "-" if math.isnan(outcome.best) else f"{outcome.best:.3f}"
     state = {"new": "run", "partial": "resumed", "done": "already done"}[outcome.state]
-    return (f"[{count}/{total}] {group}seed {outcome.run.seed}: {outcome.size} individuals, "
+    size = "births" if kind == "arena" else "individuals"
+    return (f"[{count}/{total}] {group}seed {outcome.run.seed}: {outcome.size} {size}, "
             f"best {best} ({state}, {outcome.wall_s:.0f} s)")
 
 

@@ -226,6 +226,7 @@ def replicate_report(
     series = [run_series(d, axis=axis, statistic=statistic, window=window) for d in directories]
     groups = grouped(series)
     fitness = series[0].fitness
+    points: list[str | float] = ["end", *at]
     return {
         "axis": axis,
         "statistic": statistic,
@@ -233,7 +234,7 @@ def replicate_report(
         "x_label": x_label(axis),
         "y_label": y_label(axis, statistic, fitness, window),
         "groups": [_group_entry(name, members) for name, members in groups],
-        "points": [_point_entry(point, groups) for point in ["end", *at]],
+        "points": [_point_entry(point, groups) for point in points],
     }
 
 

@@ -71,7 +71,7 @@ def aggregate_curves(curves: Sequence[tuple[Sequence[float], Sequence[float]]]) 
     )
 
 
-def vargha_delaney_a(a: Sequence[float], b: Sequence[float]) -> float:
+def vargha_delaney_a(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> float:
     """P(a run of ``a`` beats one of ``b``) + 0.5 P(tie), counted over all pairs."""
     x, y = _sample(a, "a"), _sample(b, "b")
     greater = (x[:, None] > y[None, :]).sum()
@@ -90,7 +90,7 @@ class Comparison:
     a: float
 
 
-def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
+def compare(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> Comparison:
     """The two-sided Mann-Whitney U test of ``a`` against ``b`` and Vargha-Delaney A.
 
     When every value of both samples is the same, the test has nothing to rank: p is 1 and A
@@ -106,7 +106,7 @@ def compare(a: Sequence[float], b: Sequence[float]) -> Comparison:
                       p=float(result.pvalue), a=effect)
 
 
-def _sample(values: Sequence[float], name: str) -> np.ndarray:
+def _sample(values: Sequence[float] | np.ndarray, name: str) -> np.ndarray:
     data = np.asarray(values, dtype=float)
     if data.ndim != 1 or not len(data):
         raise ValueError(f"sample {name} must be a non-empty list of numbers")

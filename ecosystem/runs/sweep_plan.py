@@ -117,13 +117,13 @@ def continued(stored: SweepPlan, requested: SweepPlan, source: str) -> SweepPlan
     """The plan of a sweep started again: ``requested`` must have the stored kind, config and
     grid (SweepError naming what differs); the seeds are the union, stored ones first."""
     differences = [what for what, same in (
-        ("the kind of experiment", stored.kind == requested.kind),
-        ("the config", stored.config_toml == requested.config_toml),
-        ("the grid", stored.grid == requested.grid),
+        ("kind of experiment", stored.kind == requested.kind),
+        ("config", stored.config_toml == requested.config_toml),
+        ("grid", stored.grid == requested.grid),
     ) if not same]
     if differences:
         raise SweepError(
-            f"{source}: holds a sweep with another {' and '.join(differences)}; "
+            f"{source}: holds a sweep with a different {' and '.join(differences)}; "
             "give the same config, --set and --grid to continue it, or another --out"
         )
     extra = tuple(s for s in requested.seeds if s not in stored.seeds)
