@@ -1,8 +1,9 @@
 """Benchmark: best speed (cm/s) after N evaluations of T seconds, for every learner, on gecko and
-spider, several seeds, with wall times.
+spider, several seeds (the table gives the median and interquartile range over them), with wall
+times.
 
-    python benchmarks/bench_learners.py --evaluations 100 --seconds 30 --seeds 1 2 3 --workers 2 \\
-        --json benchmarks/results/learners.json > benchmarks/results/learners.md
+    python benchmarks/bench_learners.py --evaluations 100 --seconds 30 --seeds 1 2 3 4 5 \\
+        --workers 2 --json benchmarks/results/learners.json > benchmarks/results/learners.md
 
 Every (body, learner, seed) run is one task of a local process pool of ``--workers`` processes;
 inside a task the learning runs its episodes one after the other (sequential learners such as the
@@ -87,26 +88,29 @@ def run_job(job: Job) -> dict[str, Any]:
     }
 
 
+DETERMINISTIC = frozenset({"surrogate"})
+"""Learners that draw no random number (the surrogate's Taguchi design and response surface): with
+deterministic episodes every seed gives the same run, so the table gives its one number once."""
+
+
 def markdown_table(runs: list[dict[str, Any]], bodies: list[str], learners: list[str]) -> str:
-    """Rows: learners; per body the mean best speed (cm/s), the per-seed values, mean wall time."""
+    """Rows: learners; per body the median best speed (cm/s) over the seeds with its
+    interquartile range and the number of seeds, and the median wall time of a run."""
+
     header = "| learner | " + " | ".join(
-        f"{b} best speed cm/s: mean (per seed) | {b} wall s/run" for b in bodies
+        f"{b} best speed cm/s: median [IQR] (seeds) | {b} wall s/run" for b in bodies
     ) + " |"
     lines = [header, "|" + " --- |" * (1 + 2 * len(bodies))]
     for learner in learners:
         cells = [learner]
         for body in bodies:
-            mine = sorted(
-                (r for r in runs if r["learner"] == learner and r["body"] == body),
-                key=lambda r: r["seed"],
-            )
+            mine = [r for r in runs if r["learner"] == learner and r["body"] == body]
             speeds = [r["best_speed_cm_s"] for r in mine if r["best_speed_cm_s"] is not None]
             if not speeds:
                 cells += ["not run", "-"]
                 continue
-            per_seed = ", ".join(f"{s:.2f}" for s in speeds)
-            cells.append(f"{statistics.fmean(speeds):.2f} ({per_seed})")
-            cells.append(f"{statistics.fmean(r['wall_s'] for r in mine):.0f}")
+            cells.append(_speed_cell(learner, speeds, sorted(r["seed"] for r in mine)))
+            cells.append(f"{statistics.median(r['wall_s'] for r in mine):.0f}")
         lines.append("| " + " | ".join(cells) + " |")
     born = [
         f"{body} {statistics.fmean(values):.2f} cm/s"
@@ -118,6 +122,17 @@ def markdown_table(runs: list[dict[str, Any]], bodies: list[str], learners: list
         lines.append("")
         lines.append(f"Born gait (the CPG's initial parameters, evaluation 1): {', '.join(born)}.")
     return "\n".join(lines)
+
+
+def _speed_cell(learner: str, speeds: list[float], seeds: list[int]) -> str:
+    """Median [q1, q3] (n); one number for a deterministic learner whose seeds all agree."""
+    from ecosystem.runs.replicate_statistics import spread
+
+    if learner in DETERMINISTIC and len(set(speeds)) == 1:
+        listed = ", ".join(map(str, seeds))
+        return f"{speeds[0]:.2f} (no randomness: seeds {listed} give this same run)"
+    s = spread(speeds)
+    return f"{s.median:.2f} [{s.q1:.2f}, {s.q3:.2f}] ({s.n})"
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
