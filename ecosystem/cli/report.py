@@ -83,9 +83,9 @@ def run_replicates(args: argparse.Namespace) -> int:
     from ecosystem.runs.replicate_plot import plot_replicates
     from ecosystem.runs.replicate_report import markdown_table, replicate_report
 
-    png = writable_output(args.png or _default_png(args.run), "--png")
     report = replicate_report(args.run, axis=args.axis, statistic=args.statistic,
                               at=args.at, window=args.window)
+    png = writable_output(args.png or _default_png(args.run), "--png")
     written = plot_replicates(report, png, pdf=args.pdf)
     if args.json:
         print(json.dumps(_strict(report), allow_nan=False))

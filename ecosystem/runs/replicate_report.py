@@ -70,8 +70,11 @@ def find_run_directories(paths: Sequence[Path]) -> list[Path]:
     found: list[Path] = []
     for path in paths:
         runs = _runs_in(Path(path))
+        if not Path(path).exists():
+            raise ReportError(f"{path}: no such run directory")
         if not runs:
-            raise ReportError(f"{path}: no run directory here (no run.sqlite or arena.sqlite)")
+            raise ReportError(f"{path}: not a run directory, and none in it (no run.sqlite or "
+                              "arena.sqlite)")
         found.extend(run for run in runs if run not in found)
     return found
 

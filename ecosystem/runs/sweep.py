@@ -148,9 +148,12 @@ def run_sweep(
     on_run: RunCallback | None = None,
 ) -> list[RunOutcome]:
     """Run every run of ``plan`` not yet finished in ``directory`` (see the module doc); the
-    outcomes in the order the runs finished. ``concurrent`` evolution runs go at a time."""
+    outcomes in the order the runs finished. ``concurrent`` evolution runs go at a time (one
+    without an executor: the lives then run in this process, one simulation at a time)."""
     if concurrent < 1:
         raise SweepError(f"concurrent runs must be at least 1, got {concurrent}")
+    if executor is None:
+        concurrent = 1
     runs = plan.runs()
     if plan.kind == "arena":
         return _arena_sweep(plan, runs, directory, executor, on_run)

@@ -205,7 +205,9 @@ def test_refusals_leave_nothing_behind(
     assert main(["replicate", str(tiny_config), "--out", str(fresh)]) == 2
     assert "--seeds" in capsys.readouterr().err
     assert main(["report", str(tmp_path)]) == 2
-    assert "no run directory" in capsys.readouterr().err
+    assert "not a run directory, and none in it" in capsys.readouterr().err
+    assert main(["report", str(tmp_path / "missing"), str(sweep)]) == 2
+    assert "no such run directory" in capsys.readouterr().err
 
 
 def test_an_arena_sweep_and_its_report_per_birth(
