@@ -137,6 +137,16 @@ def test_a_killed_sweep_continues_to_the_same_runs(
     assert [essence(out / run) for run in RUNS] == [essence(sweep / run) for run in RUNS]
 
 
+def test_a_sweep_on_a_dask_cluster_gives_the_same_runs(sweep: Path, tiny_config: Path,
+                                                      tmp_path: Path) -> None:
+    out = tmp_path / "dask"
+    assert main(["replicate", str(tiny_config), "--seeds", "2", "--grid",
+                 "experiment.inheritance=lamarckian", "--out", str(out), "--executor", "dask",
+                 "--workers", "2"]) == 0
+    run = "inheritance=lamarckian/seed-2"
+    assert essence(out / run) == essence(sweep / run)
+
+
 def test_report_across_a_sweep_tests_the_groups(
     sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
