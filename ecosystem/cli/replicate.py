@@ -57,7 +57,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ecosystem.runs.executors import open_executor
-    from ecosystem.runs.sweep import prepare_sweep, run_sweep
+    from ecosystem.runs.sweep import prepare_sweep, run_sweep, write_plan
 
     requested = requested_plan(args)
     plan = prepare_sweep(args.out, requested)
@@ -75,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
 
     with open_executor(kind, workers=None if scheduler else workers,
                        scheduler=scheduler) as executor:
+        write_plan(args.out, plan)  # once the executor is up: a bad one leaves nothing behind
         run_sweep(plan, args.out, executor=executor, concurrent=concurrent, on_run=finished)
     skipped = sum(o.state == "done" for o in outcomes)
     if args.json:

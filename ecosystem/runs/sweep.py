@@ -1,7 +1,8 @@
 """Running a replicate sweep (:mod:`ecosystem.runs.sweep_plan`): the Python API behind
 ``tol replicate``.
 
-    plan = prepare_sweep(Path("runs/lvb"), requested_plan)   # writes or continues sweep.json
+    plan = prepare_sweep(Path("runs/lvb"), requested_plan)   # checked, or continued
+    write_plan(Path("runs/lvb"), plan)                       # DIR/sweep.json
     outcomes = run_sweep(plan, Path("runs/lvb"), executor=executor, concurrent=4)
 
 Every run is a normal run directory, exactly what ``tol evolve`` (or ``tol arena``) makes of the
@@ -64,17 +65,17 @@ class _Stopped(Exception):
 
 
 def prepare_sweep(directory: Path, requested: SweepPlan) -> SweepPlan:
-    """Check every run's config, then write ``DIR/sweep.json`` (or continue the sweep it holds,
-    :func:`~ecosystem.runs.sweep_plan.continued`); the plan to run."""
+    """The plan to run in ``directory``: ``requested``, every run's config checked, or the
+    continuation of the sweep ``DIR/sweep.json`` holds
+    (:func:`~ecosystem.runs.sweep_plan.continued`). Nothing is written (:func:`write_plan`)."""
     check_plan(requested)
-    manifest = directory / MANIFEST_NAME
-    plan = requested
-    if manifest.exists():
-        plan = continued(read_plan(directory), requested, str(directory))
-    elif directory.exists() and any(directory.iterdir()):
+    if (directory / MANIFEST_NAME).exists():
+        return continued(read_plan(directory), requested, str(directory))
+    if directory.exists() and not directory.is_dir():
+        raise SweepError(f"{directory}: exists and is not a directory")
+    if directory.exists() and any(directory.iterdir()):
         raise SweepError(f"{directory}: not empty and not a sweep; choose another --out")
-    write_plan(directory, plan)
-    return plan
+    return requested
 
 
 def read_plan(directory: Path) -> SweepPlan:

@@ -214,6 +214,13 @@ def test_refusals_leave_nothing_behind(
     assert (sweep / "sweep.json").read_text() == before
     assert main(["replicate", str(tiny_config), "--out", str(fresh)]) == 2
     assert "--seeds" in capsys.readouterr().err
+    assert main(["replicate", str(tiny_config), "--seeds", "1", "--out", str(fresh),
+                 "--scheduler", "nonsense"]) == 2
+    assert "scheduler address" in capsys.readouterr().err and not fresh.exists()
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    assert main(["replicate", str(tiny_config), "--seeds", "1", "--out", str(blocker)]) == 2
+    assert "not a directory" in capsys.readouterr().err
     assert main(["report", str(tmp_path)]) == 2
     assert "not a run directory, and none in it" in capsys.readouterr().err
     assert main(["report", str(tmp_path / "missing"), str(sweep)]) == 2
