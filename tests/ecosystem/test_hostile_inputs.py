@@ -83,6 +83,9 @@ NUMBER_OPTIONS: list[tuple[list[str], str, tuple[float, float, bool]]] = [
     (["random-body", "--family", "robogen", "--seed", "1"], "--max-modules", (1, 10**6, True)),
     (["random-body", "--family", "robogen", "--seed", "1"], "--max-depth", (0, 10**6, True)),
     (["arena"], "--seed", (0, 2**63 - 1, True)),
+    (["replicate", "x.toml", "--seeds", "1", "--out", "o"], "--workers", (1, 1024, True)),
+    (["replicate", "x.toml", "--seeds", "1", "--out", "o"], "--concurrent", (1, 10**6, True)),
+    (["report", "no-such-run", "other"], "--window", (1, 10**6, True)),
     *[
         (["locokit", experiment], option, (low, high, True))
         for experiment, options in {
