@@ -114,11 +114,12 @@ class SweepPlan:
 
 
 def continued(stored: SweepPlan, requested: SweepPlan, source: str) -> SweepPlan:
-    """The plan of a sweep started again: ``requested`` must have the stored kind, config and
-    grid (SweepError naming what differs); the seeds are the union, stored ones first."""
+    """The plan of a sweep started again: ``requested`` must have the stored kind, config (its
+    ``[execution]`` aside, which never changes results) and grid (SweepError naming what
+    differs); the seeds are the union, stored ones first."""
     differences = [what for what, same in (
         ("kind of experiment", stored.kind == requested.kind),
-        ("config", stored.config_toml == requested.config_toml),
+        ("config", _results_tables(stored.config_toml) == _results_tables(requested.config_toml)),
         ("grid", stored.grid == requested.grid),
     ) if not same]
     if differences:
@@ -129,6 +130,15 @@ def continued(stored: SweepPlan, requested: SweepPlan, source: str) -> SweepPlan
     extra = tuple(s for s in requested.seeds if s not in stored.seeds)
     return SweepPlan(kind=stored.kind, config_toml=stored.config_toml,
                      seeds=stored.seeds + extra, grid=stored.grid)
+
+
+def _results_tables(config_toml: str) -> dict[str, Any]:
+    """The tables of a config that may change results (all but ``[execution]``)."""
+    try:
+        tables = tomllib.loads(config_toml)
+    except tomllib.TOMLDecodeError:
+        return {"": config_toml}
+    return {name: table for name, table in tables.items() if name != "execution"}
 
 
 def config_kind(config_toml: str, source: str) -> Kind:

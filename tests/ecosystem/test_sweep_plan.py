@@ -85,6 +85,8 @@ def test_manifest_round_trip() -> None:
 def test_a_continued_sweep_keeps_its_config_and_grid_and_may_add_seeds() -> None:
     stored = _plan(seeds=(1, 2))
     assert continued(stored, _plan(seeds=(2, 3)), "dir").seeds == (1, 2, 3)
+    rerun = continued(stored, _plan(config="[experiment]\n[execution]\nworkers = 8\n"), "dir")
+    assert rerun.config_toml == stored.config_toml  # the executor never changes results
     with pytest.raises(SweepError, match="different config"):
         continued(stored, _plan(config="[population]\nmu = 3\n"), "dir")
     regridded = SweepPlan(kind="evolve", config_toml=stored.config_toml, seeds=(1,))
