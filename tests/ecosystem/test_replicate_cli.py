@@ -249,3 +249,24 @@ def test_an_arena_sweep_and_its_report_per_birth(
     assert report["groups"][0]["band"]["n"] == [2, 2, 2]
     assert main(["report", str(out), "--x", "evaluation"]) == 2
     assert "per birth" in capsys.readouterr().err
+
+
+def test_a_sweeps_runs_grow_their_recordings_as_tol_evolve_does(
+    tiny_config: Path, tmp_path: Path
+) -> None:
+    from tests.ecosystem.rrd_reading import rows_per_entity
+
+    recorded = tmp_path / "recorded.toml"
+    recorded.write_text(TINY.replace("rrd = false", "rrd = true"))
+    out = tmp_path / "sweep"
+    assert main(["replicate", str(recorded), "--seeds", "1", "--out", str(out),
+                 "--workers", "1"]) == 0
+    (run,) = [p.parent for p in out.rglob("run.sqlite")]
+    rrd = run / "run.rrd"
+    verify = subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(rrd)],
+                            capture_output=True, text=True, check=False)
+    assert verify.returncode == 0, verify.stderr
+    with RunStore.open(run) as store:
+        ids = [r.id for r in store.individuals()]
+    entities = rows_per_entity(rrd)
+    assert all(any(e.lstrip("/").startswith(f"individuals/{i}/") for e in entities) for i in ids)
