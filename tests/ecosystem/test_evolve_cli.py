@@ -334,14 +334,19 @@ def _descendants(pid: int) -> list[int]:
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_helper_processes_killed_at_random_moments_leave_the_run_identical(
-    reference_run: Path, tiny_config: Path, tmp_path: Path, seed: int
+    tiny_config: Path, tmp_path: Path, seed: int
 ) -> None:
     import numpy as np
 
+    # lives long enough (a few seconds of pool work) for the kills to land while it runs
+    longer = [str(tiny_config), "--set", "recording.rrd=false", "--set", "episode.seconds=2",
+              "--set", "infancy.evaluations=4"]
+    reference_run = tmp_path / "uninterrupted"
+    assert main(["evolve", *longer, "--run", str(reference_run)]) == 0
     rng = np.random.default_rng(seed)
     run_dir = tmp_path / "hunted"
-    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(tiny_config),
-               "--run", str(run_dir), "--set", "recording.rrd=false"]
+    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", *longer,
+               "--run", str(run_dir)]
     process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE, text=True, start_new_session=True)
     kills, deadline = 0, time.monotonic() + 180
