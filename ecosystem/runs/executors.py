@@ -193,14 +193,18 @@ class RetryingProcessPool(Executor):
             max_workers=self.workers, mp_context=self._context, initializer=initialize_worker
         )
 
-    def _start_processes(self) -> None:
+    def _start_processes(self, first: Callable[..., Any]) -> None:
         """Start all processes of the current pool at once and wait until each has imported
         what episodes need (:mod:`ecosystem.runs.worker_start`); BrokenProcessPool if one dies.
 
         One no-op task per worker: each submit finds no idle process and starts one, with the
-        main script hidden, so the processes are all there before the first real task.
+        main script hidden, so the processes are all there before the first real task. When
+        the ``first`` function submitted is the main script's own, the workers need the script
+        (which then has its ``if __name__ == "__main__":`` guard, as multiprocessing requires),
+        and it is not hidden.
         """
-        with main_script_hidden():
+        own = getattr(first, "__module__", None) == "__main__"
+        with nullcontext() if own else main_script_hidden():
             ready = [self._pool.submit(worker_ready) for _ in range(self.workers)]
         for future in ready:
             future.result()
@@ -229,7 +233,7 @@ class RetryingProcessPool(Executor):
             with self._lock:
                 try:
                     if not self._started:
-                        self._start_processes()
+                        self._start_processes(task.fn)
                     inner = self._pool.submit(task.fn, *task.args, **task.kwargs)
                 except (BrokenProcessPool, OSError, EOFError) as failure:
                     error = failure

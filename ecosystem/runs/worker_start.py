@@ -17,9 +17,9 @@ Three things every worker process of a run gets, whatever starts it (the local p
   parent's ``__main__`` file in every new process, so a script that calls the library at its top
   level, without an ``if __name__ == "__main__":`` guard, would run again in each worker (and
   multiprocessing kills such workers: ``BrokenProcessPool``). :func:`main_script_hidden` hides
-  the script while processes start, so workers never import it. The consequence: a function
-  submitted to an executor must live in an importable module, not in the script itself (the
-  project's tasks all do).
+  the script while processes start, so workers never import it. A pool whose first task is a
+  function of the script itself (a script with its guard, as multiprocessing requires) starts
+  its workers with the script, which they need to find that function.
 """
 
 from __future__ import annotations

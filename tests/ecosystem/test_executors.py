@@ -171,3 +171,25 @@ def test_main_script_hidden_hides_a_script_and_puts_it_back() -> None:
         assert sys.modules["__main__"] is script
     finally:
         sys.modules["__main__"] = original
+
+
+def test_a_guarded_script_runs_its_own_function_on_the_pool(tmp_path) -> None:
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = tmp_path / "squares.py"
+    script.write_text(
+        "from ecosystem.runs.executors import make_executor\n\n"
+        "def square(x):\n    return x * x\n\n"
+        "if __name__ == '__main__':\n"
+        "    with make_executor('local', workers=2) as executor:\n"
+        "        print(sum(executor.map(square, range(5))))\n"
+    )
+    root = Path(__file__).resolve().parents[2]
+    env = {**os.environ, "PYTHONPATH": f"{root}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          env=env, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "30"
