@@ -24,13 +24,9 @@ from typing import Any
 
 import numpy as np
 
+from ecosystem.runs.replicate_statistics import spread_json
+
 RESULTS = Path(__file__).resolve().parent / "results"
-
-
-def spread(values: list[float]) -> dict[str, float]:
-    """Median and interquartile range."""
-    q1, median, q3 = np.percentile(np.asarray(values, dtype=float), [25, 50, 75])
-    return {"median": float(median), "q1": float(q1), "q3": float(q3)}
 
 
 def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
@@ -66,10 +62,10 @@ def automaton(seeds: list[int], generations: int) -> dict[str, Any]:
         report[name] = {
             "shaping": chosen.shaping,
             "runs": rows,
-            "tripod_fitness": spread([r["best_tripod_fitness"] for r in rows]),
-            "generation_reached": spread([r["generation_reached"] for r in rows]),
-            "first_tripod_generation": spread([r["first_tripod_generation"] for r in rows]),
-            "wall_s_per_run": spread([r["wall_s"] for r in rows]),
+            "tripod_fitness": spread_json([r["best_tripod_fitness"] for r in rows]),
+            "generation_reached": spread_json([r["generation_reached"] for r in rows]),
+            "first_tripod_generation": spread_json([r["first_tripod_generation"] for r in rows]),
+            "wall_s_per_run": spread_json([r["wall_s"] for r in rows]),
         }
     return report
 
@@ -186,9 +182,9 @@ def walking_ga(seeds: list[int], generations: int) -> dict[str, Any]:
              "mean_per_generation": r.mean_per_generation,
              "best_table": [int(v) for v in r.best_table]} for r in runs]
     return {"generations": generations, "population": 50, "keep": 15, "mutation_rate": 0.05,
-            "runs": rows, "best_distance_m": spread([r["best_distance_m"] for r in rows]),
-            "evaluations": spread([r["evaluations"] for r in rows]),
-            "simulated_s": spread([r["simulated_s"] for r in rows])}
+            "runs": rows, "best_distance_m": spread_json([r["best_distance_m"] for r in rows]),
+            "evaluations": spread_json([r["evaluations"] for r in rows]),
+            "simulated_s": spread_json([r["simulated_s"] for r in rows])}
 
 
 def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
@@ -235,7 +231,7 @@ def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
     plot_gait_diagrams(RESULTS / "hexapod_coop_q_gaits.png", runs[0].configurations, starts,
                        100, discretization("binary").zone_names)
     return {"episodes": episodes, "hand_tripod": hand, "runs": rows,
-            **{key: spread([row[key] for row in rows]) for key in (
+            **{key: spread_json([row[key] for row in rows]) for key in (
                 "final_slope_m_per_step", "last_300_steps_m_per_step", "learned_distance_m",
                 "odometer_m", "simulated_s", "windows")}}
 

@@ -39,6 +39,12 @@ def spread(values: Sequence[float]) -> Spread:
     return Spread(n=len(data), median=float(median), q1=float(q1), q3=float(q3))
 
 
+def spread_json(values: Sequence[float]) -> dict[str, float]:
+    """:func:`spread` as a JSON object: ``median``, ``q1``, ``q3`` and ``n``."""
+    s = spread(values)
+    return {"median": s.median, "q1": s.q1, "q3": s.q3, "n": s.n}
+
+
 @dataclass(frozen=True, kw_only=True)
 class Band:
     """Median and interquartile range across runs at each ``x``; ``n`` runs reach that ``x``."""

@@ -84,3 +84,9 @@ def test_curves_on_different_x_values_are_merged_by_x() -> None:
     assert band.median == (1.0, 3.0, 3.0)
     with pytest.raises(ValueError, match="2 x values but 1"):
         aggregate_curves([([0, 1], [1.0])])
+
+
+def test_spread_as_json_gives_median_quartiles_and_count() -> None:
+    from ecosystem.runs.replicate_statistics import spread_json
+
+    assert spread_json([1.0, 2.0, 3.0, 4.0, 5.0]) == {"median": 3.0, "q1": 2.0, "q3": 4.0, "n": 5}

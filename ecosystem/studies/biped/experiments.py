@@ -21,6 +21,7 @@ from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.walking_engine import FACTORS, HAND_TUNED, PAPER_LEARNED, WalkingEngineSpec
+from ecosystem.runs.replicate_statistics import spread_json
 from ecosystem.sim.episode import EpisodeSettings, run_episode
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.world import World
@@ -183,12 +184,6 @@ def hillclimb_runs(
     return runs
 
 
-def spread(values: list[float]) -> dict[str, float]:
-    """Median and interquartile range of ``values``."""
-    q1, median, q3 = np.percentile(np.asarray(values, dtype=float), [25, 50, 75])
-    return {"median": float(median), "q1": float(q1), "q3": float(q3)}
-
-
 def compare_learners(
     budget: LearningBudget = LearningBudget(),
     on_evaluation: Callable[[int, float], None] | None = None,
@@ -222,8 +217,8 @@ def _climb_summary(runs: list[dict[str, Any]], budget: LearningBudget) -> dict[s
     reached = [r["evaluations_to_target"] for r in runs]
     censored = [budget.hillclimb_evaluations + 1 if r is None else r for r in reached]
     return {
-        "fitness_at_50": spread([r["fitness_at_50"] for r in runs]),
-        "evaluations_to_target": spread([float(v) for v in censored]),
+        "fitness_at_50": spread_json([r["fitness_at_50"] for r in runs]),
+        "evaluations_to_target": spread_json([float(v) for v in censored]),
         "reached_target": sum(r is not None for r in reached),
         "runs": len(runs),
         "reached_by_50": sum(r is not None and r <= 50 for r in reached),
@@ -250,6 +245,5 @@ __all__ = [
     "hillclimb_runs",
     "learning_curve",
     "pattern_report",
-    "spread",
     "surrogate_run",
 ]

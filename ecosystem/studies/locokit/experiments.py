@@ -17,6 +17,7 @@ from bodies.locokit import QuadrupedDesign, quadruped_plan
 from bodies.locokit_leg import LegEvaluation, LegLimits, evaluate_leg, narrow_limits
 from bodies.plan import BodyPlan
 from ecosystem.experiment.config import ConfigError
+from ecosystem.runs.replicate_statistics import spread_json
 from ecosystem.studies.locokit.legs import (
     DEFAULT_LEG_LIMITS,
     DEFAULT_LEG_SPSA,
@@ -107,10 +108,9 @@ def gait_windows(budget: GaitBudget, *, failure: bool = False) -> int:
 
 
 def spread(values: list[float]) -> dict[str, float]:
-    """Median, quartiles and mean of per-trial values (cm/s), for tables of replicate trials."""
-    q1, median, q3 = (float(v) for v in np.percentile(values, [25, 50, 75]))
-    return {"median": median, "q1": q1, "q3": q3, "mean": float(np.mean(values)),
-            "n": len(values)}
+    """Median, quartiles, count and mean of per-trial values (cm/s), for tables of replicate
+    trials."""
+    return {**spread_json(values), "mean": float(np.mean(values))}
 
 
 FIXED_GAITS: dict[str, tuple[float, ...]] = {
