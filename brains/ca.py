@@ -208,7 +208,6 @@ class CaController:
 
     def __post_init__(self) -> None:
         self.history.append(self.brain.initial)
-        self._previous = self.brain.initial
 
     @property
     def states(self) -> np.ndarray:
@@ -218,11 +217,10 @@ class CaController:
         period = self.brain.automaton_period_s
         step = int(self.time_s / period + 1e-9)
         while len(self.history) <= step:
-            self._previous = self.history[-1]
-            self.history.append(step_states(self.table, self._previous, self.brain.disc))
+            self.history.append(step_states(self.table, self.history[-1], self.brain.disc))
         phase = self.time_s / period - step
         self.time_s += dt_s
-        previous = self._previous if step > 0 else self.history[0]
+        previous = self.history[max(step - 1, 0)]
         return _move_targets(self.brain, previous, self.history[step], phase)
 
 

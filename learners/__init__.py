@@ -8,8 +8,8 @@ learners (NEAT) take ``cppn_config=...`` (and optionally ``seed_genome=...``) in
 ``(0, n_values - 1)`` and propose integer tables.
 
 Learners that learn online, step by step during a life (cooperative Q-learning), follow
-:class:`learners.online.OnlineLearner` instead of ask/tell
-(:data:`learners.online.ONLINE_LEARNERS`).
+:class:`learners.online.OnlineLearner` instead of ask/tell (``coop-q``, made by
+:mod:`learners.coop_q`).
 """
 
 from __future__ import annotations

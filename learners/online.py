@@ -38,8 +38,4 @@ class OnlineLearner(Protocol):
         ...
 
 
-ONLINE_LEARNERS: tuple[str, ...] = ("coop-q",)
-"""Registry names of the online learners (built by their modules' factories)."""
-
-
-__all__ = ["ONLINE_LEARNERS", "OnlineLearner"]
+__all__ = ["OnlineLearner"]

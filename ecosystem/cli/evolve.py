@@ -282,7 +282,9 @@ def _recording(store: Any, config: EvolveConfig, live_url: str | None,
 
 
 def _print_outcome(directory: Path, final: list[Any], rrd: Path | None) -> None:
-    best = max(final, key=lambda row: (row.fitness, -row.id))
+    from ecosystem.life.population import best_of
+
+    best = best_of(final)
     print(f"final population: {len(final)} individuals; best id {best.id}, "
           f"fitness {best.fitness:.3f}")
     print(f"database: {directory / 'run.sqlite'}")

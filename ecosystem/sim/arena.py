@@ -263,7 +263,7 @@ class ArenaWorld:
         if not n:
             robot.settle_left_s -= period
             return OK
-        if robot.settle_left_s <= 0.0 and robot.controller is not None:
+        if robot.settled and robot.controller is not None:
             sensors = Sensors(
                 time_s=robot.clock_s,
                 joint_angles_rad=np.array(angle_list[:n]),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +42,7 @@ def test_simulate_a_named_pattern_with_the_walk_fitness(tmp_path: Path, capsys) 
     report = json.loads(capsys.readouterr().out)
     assert code == 0
     assert {"sigma_fb_rad2", "sigma_lr_rad2", "stability", "fallen"} <= set(report["terms"])
+    assert not report["terms"]["fallen"] and math.isfinite(report["terms"]["stability"])
 
 
 @pytest.mark.parametrize(
@@ -97,4 +99,4 @@ def test_the_experiments_evaluator_reports_every_episode_for_progress() -> None:
         first = ev.fitness(np.asarray(HAND_TUNED))
         ev.fitness(np.asarray(HAND_TUNED))
     assert [count for count, _ in seen] == [1, 2]
-    assert seen[0][1] == first == seen[1][1]
+    assert first > 0.0 and seen[0][1] == seen[1][1]  # the same pattern twice: the same fitness

@@ -318,7 +318,10 @@ def test_replay_of_a_generation_and_of_all_in_one_file(finished_run: Path, tmp_p
     assert_verifies(tmp_path / "g1.rrd")
     assert {e.split("/")[2] for e in rows if e.startswith("/individuals/")} == {"3", "4"}
     assert main(["replay", str(finished_run), "--all", "--json"]) == 0
-    assert (finished_run / "all.rrd").exists()
+    assert_verifies(finished_run / "all.rrd")
+    every = rows_per_entity(finished_run / "all.rrd")
+    assert {e.split("/")[2] for e in every if e.startswith("/individuals/")} == \
+        {str(i) for i in range(1, 7)}
     (finished_run / "all.rrd").unlink()
     assert main(["replay", str(finished_run), "--generation", "9"]) == 2
     assert "no individuals of generation 9" in capsys.readouterr().err

@@ -83,3 +83,4 @@ def test_same_seed_same_learning():
         return learner.rewards, [c.tolist() for c in learner.configurations]
 
     assert run(4) == run(4)
+    assert run(4) != run(5)  # the seed is used

@@ -228,12 +228,6 @@ def _climb_summary(runs: list[dict[str, Any]], budget: LearningBudget) -> dict[s
     }
 
 
-def hand_tuned_report(settings: EpisodeSettings = EPISODE) -> dict[str, Any]:
-    """Table II's hand-tuned row in simulation."""
-    with Evaluator(settings) as evaluator:
-        return pattern_report(evaluator, np.asarray(HAND_TUNED))
-
-
 __all__ = [
     "EPISODE",
     "Evaluator",
@@ -241,7 +235,6 @@ __all__ = [
     "best_so_far",
     "compare_learners",
     "first_reaching",
-    "hand_tuned_report",
     "hillclimb_runs",
     "learning_curve",
     "pattern_report",
