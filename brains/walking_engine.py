@@ -212,6 +212,10 @@ class WalkingEngineController:
         self._tc_s = math.sqrt(pattern.h_com_m / GRAVITY_M_S2)
         self._hip_m = geometry.hip_height_for(pattern.h_com_m)
         self._half_width_m = (pattern.w_feet_m + geometry.foot_width_m) / 2.0
+        self._ratio = self.step_s / (2.0 * self._tc_s)
+        self._sinh_ratio, self._cosh_ratio = math.sinh(self._ratio), math.cosh(self._ratio)
+        self._footholds = [0.0]
+        """Forward foothold positions (m) of steps 0, 1, ... computed so far."""
         self.time_s = 0.0
 
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
@@ -251,11 +255,11 @@ class WalkingEngineController:
         support = 0 if k % 2 == 0 else 1  # 0 left, 1 right; the right foot swings first
         sign = 1.0 if support == 0 else -1.0
         before, at, after = self._foothold(k - 1), self._foothold(k), self._foothold(k + 1)
-        ratio = self.step_s / (2.0 * self._tc_s)
-        shape = math.sinh((phi - 0.5) * 2.0 * ratio) / math.sinh(ratio)
+        ratio = self._ratio
+        shape = math.sinh((phi - 0.5) * 2.0 * ratio) / self._sinh_ratio
         com_x = (before + 2.0 * at + after) / 4.0 + (after - before) / 4.0 * shape
         support_y = sign * self._foot_y(support, k)
-        sway = 1.0 - math.cosh((phi - 0.5) * 2.0 * ratio) / math.cosh(ratio)
+        sway = 1.0 - math.cosh((phi - 0.5) * 2.0 * ratio) / self._cosh_ratio
         com_y = spec.sway_gain * support_y * sway
         swing = 1 - support
         s = min(1.0, max(0.0, (phi - spec.double_support / 2.0) / (1.0 - spec.double_support)))
@@ -271,11 +275,11 @@ class WalkingEngineController:
 
     def _foothold(self, k: int) -> float:
         """Forward position (m) of the foothold placed at the end of step ``k - 1``."""
-        spec = self._spec
-        total = 0.0
-        for j in range(max(k, 0)):
-            total += spec.step_length_m * min(1.0, (j + 1) / (spec.start_steps + 1))
-        return total
+        spec, holds = self._spec, self._footholds
+        while len(holds) <= k:  # each one the previous plus this step's length, as summed
+            holds.append(holds[-1] + spec.step_length_m
+                         * min(1.0, len(holds) / (spec.start_steps + 1)))
+        return holds[max(k, 0)]
 
     def _foot_y(self, side: int, k: int) -> float:
         """|y| of foot ``side`` (0 left, 1 right) during step ``k``: under its hip up to its
