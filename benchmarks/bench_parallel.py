@@ -1,32 +1,43 @@
 """Benchmark: evaluations per second with 1 and 2 local workers and 4 Dask workers, side by side.
 
-    python benchmarks/bench_parallel.py [--rounds 2] [--workloads learn evolve] [--json OUT]
+    python benchmarks/bench_parallel.py [--rounds 3] [--workloads learn evolve]
+                                        [--settings ...] [--json OUT]
 
 Two workloads, each run exactly as a user runs it (a fresh ``tol`` process per measurement):
 
 * ``learn``: ``tol learn gecko --brain cpg --learner cmaes --evaluations 100 --seconds 30 --json``
-  (CMA-ES asks batches of about 16 candidates: the batch evaluator spreads each batch);
+  (CMA-ES asks batches of 15 candidates: the batch evaluator spreads each batch);
 * ``evolve``: ``tol evolve --run DIR --set recording.rrd=false`` (the default experiment: 36
-  lives of 12 RL PoWER episodes of 4 s; a generation's 6 lives spread over the workers; the
-  recording, written after the run by one process, is left out).
+  lives of 12 RL PoWER episodes of 4 s; a generation's 6 lives spread over the workers,
+  costliest first; the recording, written after the run by one process, is left out).
 
 Each with ``--workers 1``, ``--workers 2`` and ``--executor dask --workers 4`` (a Dask
 ``LocalCluster`` of 4 single-threaded workers: on a 2-core machine it shows the Dask path and
-over-subscription, not 4 cores). The three settings alternate within every round, so a change of
-the machine's load hits them alike; ratios measured that way are fairer than the wall times
-themselves when other processes load the machine. Reported per setting: the median over rounds
-of the wall time of the whole command (start to exit: imports, pool start, work), the
-evaluations it made, evaluations per second, and the speed-up over 1 worker; for ``learn`` also
-the learning loop's own wall time (``wall_s`` of its JSON), and the CPU seconds per evaluation of
-the command and all its processes (read from ``/proc`` every 0.1 s while it runs: what the
-parallel settings add in work, whatever the load). Results do not depend on the settings
-(checked: same curve / same stored individuals).
+over-subscription, not 4 cores). The settings alternate within every round, so a change of the
+machine's speed hits them alike. Reported per setting (medians over rounds):
+
+* the wall time of the whole command (start to exit: imports, pool start, work) and the *run*'s
+  own: the learning loop's ``wall_s`` (its JSON), or an evolution's first conception to its last
+  life's end (its store); evaluations per second and the speed-up over 1 worker of both;
+* the CPU seconds per evaluation of the command and all its processes (read from ``/proc`` every
+  0.1 s while it runs): what the parallel settings add in work;
+* the 2-worker *ceiling* of each workload: the speed-up its barriers leave when communication
+  and start-up cost nothing (CMA-ES's batches of 15 on 2 workers; the best split of each
+  generation's lives, timed in the 1-worker runs);
+* the machine's own limit, measured at the start of every round (``bench_cores.py``): raw
+  PyBullet stepping of the gecko in 2 processes against 1. On a virtual machine whose cores
+  share their host with others this varies from round to round; the project's speed-up can
+  only be judged against it.
+
+Results do not depend on the settings (checked: same curve / same stored individuals).
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
+import math
 import os
 import sqlite3
 import statistics
@@ -39,6 +50,10 @@ from pathlib import Path
 from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT))
+from bench_cores import run_round  # noqa: E402  (the benchmarks folder is no package)
+
 TOL = [sys.executable, "-m", "ecosystem.cli.main"]
 SETTINGS: dict[str, list[str]] = {
     "1 local worker": ["--workers", "1"],
@@ -57,9 +72,13 @@ class Measurement:
     setting: str
     wall_s: float
     evaluations: int
-    inner_wall_s: float | None
+    run_s: float
+    """The work's own wall time: the command's, less its start-up (imports) and its exit."""
     cpu_s: float
     fingerprint: str
+    ceiling_2: float
+    """The speed-up 2 workers could reach on this work with free communication and start-up:
+    what its barriers leave (see :func:`learn_ceiling` and :func:`evolve_ceiling`)."""
 
 
 TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
@@ -116,8 +135,36 @@ def run_learn(setting: list[str], scratch: Path) -> Measurement:
     wall, cpu, stdout = run_timed([*TOL, *LEARN, *setting])
     report = json.loads(stdout)
     return Measurement(workload="learn", setting="", wall_s=wall,
-                       evaluations=int(report["evaluations"]), inner_wall_s=float(report["wall_s"]),
-                       cpu_s=cpu, fingerprint=json.dumps(report["curve"]))
+                       evaluations=int(report["evaluations"]), run_s=float(report["wall_s"]),
+                       cpu_s=cpu, fingerprint=json.dumps(report["curve"]),
+                       ceiling_2=learn_ceiling(int(report["evaluations"])))
+
+
+def learn_ceiling(evaluations: int) -> float:
+    """CMA-ES's batches are barriers: a batch of ``b`` episodes takes ``ceil(b / 2)`` episode
+    times on 2 workers. Its popsize is cma's default ``4 + floor(3 ln n)`` for the gecko CPG's
+    ``n`` parameters (49: 15, an odd batch, so one worker waits one episode per batch)."""
+    from bodies.library import reference_plan
+    from brains import make_brain
+
+    n = make_brain("cpg", reference_plan("gecko")).n_parameters
+    popsize = 4 + math.floor(3 * math.log(n))
+    batches = [popsize] * (evaluations // popsize) + [evaluations % popsize]
+    return sum(batches) / sum(math.ceil(b / 2) for b in batches)
+
+
+def evolve_ceiling(lives: list[tuple[int, float]]) -> float:
+    """A generation is a barrier: its lives (``(generation, wall_s)`` of each) on 2 workers take
+    at least the best split of them into two sets (found exhaustively); the ceiling is the sum
+    of the lives over the sum of those makespans."""
+    total = makespans = 0.0
+    for _, group in itertools.groupby(lives, key=lambda life: life[0]):
+        walls = [wall for _, wall in group]
+        total += sum(walls)
+        makespans += min(max(sum(w for i, w in enumerate(walls) if mask >> i & 1),
+                             sum(w for i, w in enumerate(walls) if not mask >> i & 1))
+                         for mask in range(1 << len(walls)))
+    return total / makespans
 
 
 def run_evolve(setting: list[str], scratch: Path) -> Measurement:
@@ -127,12 +174,15 @@ def run_evolve(setting: list[str], scratch: Path) -> Measurement:
     connection = sqlite3.connect(directory / "run.sqlite")
     try:
         rows = connection.execute(
-            "SELECT id, evaluations, fitness, curve FROM individuals ORDER BY id").fetchall()
+            "SELECT id, evaluations, fitness, curve, generation, wall_s, born_at, finished_at "
+            "FROM individuals ORDER BY id").fetchall()
     finally:
         connection.close()
+    run_s = max(r[7] for r in rows) - min(r[6] for r in rows)
     return Measurement(workload="evolve", setting="", wall_s=wall,
-                       evaluations=sum(int(r[1]) for r in rows), inner_wall_s=None, cpu_s=cpu,
-                       fingerprint=json.dumps([[r[0], r[2], r[3]] for r in rows]))
+                       evaluations=sum(int(r[1]) for r in rows), run_s=run_s, cpu_s=cpu,
+                       fingerprint=json.dumps([[r[0], r[2], r[3]] for r in rows]),
+                       ceiling_2=evolve_ceiling([(int(r[4]), float(r[5])) for r in rows]))
 
 
 RUNNERS = {"learn": run_learn, "evolve": run_evolve}
@@ -142,14 +192,28 @@ def _environment() -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
-def measure(workloads: list[str], rounds: int) -> list[Measurement]:
-    """Every workload x setting, the settings alternating within each round."""
+def raw_speedup(episodes: int) -> float:
+    """The machine's own 2-process speed-up now: raw PyBullet stepping of the gecko (30-s
+    episodes, ``episodes`` per process) in 2 processes over 1 (``bench_cores.py``)."""
+    one = run_round(1, episodes, 30.0)
+    return run_round(2, episodes, 30.0) / one
+
+
+def measure(
+    workloads: list[str], settings: list[str], rounds: int, raw: list[float], raw_episodes: int
+) -> list[Measurement]:
+    """Every workload x setting, the settings alternating within each round; each round ends
+    with the machine's raw 2-process speed-up (appended to ``raw``; none if ``raw_episodes``
+    is 0)."""
     results: list[Measurement] = []
     with tempfile.TemporaryDirectory(prefix="bench-parallel-") as scratch:
         for _ in range(rounds):
+            if raw_episodes:
+                raw.append(raw_speedup(raw_episodes))
+                print(f"  raw PyBullet, 2 processes over 1: {raw[-1]:.2f}x", file=sys.stderr)
             for workload in workloads:
-                for name, setting in SETTINGS.items():
-                    one = RUNNERS[workload](setting, Path(scratch))
+                for name in settings:
+                    one = RUNNERS[workload](SETTINGS[name], Path(scratch))
                     results.append(Measurement(**{**asdict(one), "setting": name}))
                     print(f"  {workload:6s} {name:30s} {one.wall_s:7.1f} s wall "
                           f"{one.cpu_s:7.1f} s cpu", file=sys.stderr)
@@ -157,25 +221,32 @@ def measure(workloads: list[str], rounds: int) -> list[Measurement]:
 
 
 def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
-    """Median wall time per workload and setting, evaluations per second, speed-up over 1."""
+    """Per workload and setting: median wall and run times, evaluations per second, speed-ups
+    over 1 worker (of the whole command and of the run alone), and the 2-worker ceiling (from
+    the 1-worker runs, whose lives' times no other worker disturbs)."""
     rows: list[dict[str, Any]] = []
     for workload in dict.fromkeys(r.workload for r in results):
         mine = [r for r in results if r.workload == workload]
         same = len({r.fingerprint for r in mine}) == 1
-        base: float | None = None
-        for setting in SETTINGS:
+        settings = [name for name in SETTINGS if any(r.setting == name for r in mine)]
+        base = [r for r in mine if r.setting == settings[0]]
+        base_wall = statistics.median(r.wall_s for r in base)
+        base_run = statistics.median(r.run_s for r in base)
+        for setting in settings:
             runs = [r for r in mine if r.setting == setting]
             wall = statistics.median(r.wall_s for r in runs)
-            rate = runs[0].evaluations / wall
-            base = rate if base is None else base
-            inner = [r.inner_wall_s for r in runs if r.inner_wall_s is not None]
+            run = statistics.median(r.run_s for r in runs)
             rows.append({
                 "workload": workload, "setting": setting, "rounds": len(runs),
                 "wall_s": wall, "wall_s_range": [min(r.wall_s for r in runs),
                                                  max(r.wall_s for r in runs)],
-                "evaluations": runs[0].evaluations, "evaluations_per_s": rate,
-                "speedup_over_1": rate / base,
-                "inner_wall_s": statistics.median(inner) if inner else None,
+                "run_s": run,
+                "evaluations": runs[0].evaluations,
+                "evaluations_per_s": runs[0].evaluations / wall,
+                "run_evaluations_per_s": runs[0].evaluations / run,
+                "speedup_over_1": base_wall / wall,
+                "run_speedup_over_1": base_run / run,
+                "ceiling_2_workers": statistics.median(r.ceiling_2 for r in base),
                 "cpu_s_per_evaluation": statistics.median(r.cpu_s for r in runs)
                 / runs[0].evaluations,
                 "same_results_in_every_setting": same,
@@ -185,15 +256,19 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
 
 def markdown(rows: list[dict[str, Any]], load: float) -> str:
     lines = [f"(load average at the end {load:.1f})", "",
-             "| workload | setting | wall s (range) | evaluations | evaluations/s | x 1 worker "
-             "| CPU s/evaluation |",
+             "| workload | setting | wall s (range) | run s | evaluations/s (run) | x 1 worker "
+             "(run) | CPU s/evaluation |",
              "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         low, high = r["wall_s_range"]
         lines.append(f"| {r['workload']} | {r['setting']} | {r['wall_s']:.1f} "
-                     f"({low:.1f}-{high:.1f}) | {r['evaluations']} | "
-                     f"{r['evaluations_per_s']:.2f} | {r['speedup_over_1']:.2f} | "
+                     f"({low:.1f}-{high:.1f}) | {r['run_s']:.1f} | "
+                     f"{r['evaluations_per_s']:.2f} ({r['run_evaluations_per_s']:.2f}) | "
+                     f"{r['speedup_over_1']:.2f} ({r['run_speedup_over_1']:.2f}) | "
                      f"{r['cpu_s_per_evaluation']:.3f} |")
+    ceilings = {r["workload"]: r["ceiling_2_workers"] for r in rows}
+    lines += ["", "2-worker ceilings left by the barriers: " + ", ".join(
+        f"{workload} {value:.3f}x" for workload, value in ceilings.items())]
     return "\n".join(lines)
 
 
@@ -201,14 +276,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--workloads", nargs="+", choices=tuple(RUNNERS), default=list(RUNNERS))
+    parser.add_argument("--settings", nargs="+", choices=tuple(SETTINGS), default=list(SETTINGS),
+                        help="which settings (the first is the reference of the speed-ups)")
+    parser.add_argument("--raw-episodes", type=int, default=3,
+                        help="raw 30-s episodes per process for the machine's own speed-up "
+                        "measured in every round (0: not measured)")
     parser.add_argument("--json", type=Path, default=None, help="write the results here")
     args = parser.parse_args()
-    results = measure(args.workloads, args.rounds)
+    raw: list[float] = []
+    results = measure(args.workloads, args.settings, args.rounds, raw, args.raw_episodes)
     rows = summarize(results)
     load = os.getloadavg()[0]
     print(markdown(rows, load))
+    if raw:
+        print(f"\nraw PyBullet stepping, 2 processes over 1, per round: "
+              f"{', '.join(f'{x:.2f}' for x in raw)} (median {statistics.median(raw):.2f}x)")
     if args.json is not None:
         args.json.write_text(json.dumps({"rows": rows, "runs": [asdict(r) for r in results],
+                                         "raw_2_process_speedup_per_round": raw,
                                          "load_average_1min": load}, indent=2) + "\n")
 
 

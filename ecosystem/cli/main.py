@@ -44,7 +44,10 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of ``tol``: every command, or with ``only`` every command listed but only that
+    one's arguments added (only its module is imported, so a command starts without loading
+    the others' libraries)."""
     from ecosystem import __version__
 
     parser = OneLineParser(prog="tol", description="Triangle of Life")
@@ -52,10 +55,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         command_parser = sub.add_parser(name, help=help_text, description=help_text)
+        if only is not None and name != only:
+            continue
         module = _command_module(module_name)
         if module is not None:
             module.add_arguments(name, command_parser)
     return parser
+
+
+def chosen_command(argv: Sequence[str]) -> str | None:
+    """The command named on the command line ``argv`` (its first word that is not an option),
+    or None when there is none or it is no command (the parser then reports it)."""
+    word = next((a for a in argv if not a.startswith("-")), None)
+    return word if word in COMMANDS else None
 
 
 def _command_module(module_name: str):  # type: ignore[no-untyped-def]
@@ -69,9 +81,11 @@ def _command_module(module_name: str):  # type: ignore[no-untyped-def]
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``tol`` with ``argv`` (default: the command line); the exit code."""
-    parser = build_parser()
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    command = chosen_command(arguments)
+    parser = build_parser(only=command if command is not None else "")
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(arguments)
     except SystemExit as exit_:  # --help (0) or a bad argument (2, already printed)
         return int(exit_.code or 0)
     module = _command_module(COMMANDS[args.command][0])

@@ -29,7 +29,8 @@ life's checkpoint (:mod:`ecosystem.life.life_checkpoint`) and lets it go on, and
 starts each unfinished life from its stored checkpoint (checked to be the same genotype).
 
 **Parallelism.** Generational runs let all children of a generation live in parallel (one task
-per child through the executor; each infancy runs its episodes in its worker). Steady-state runs
+per child through the executor, the costliest first: :func:`expected_cost`; each infancy runs
+its episodes in its worker). Steady-state runs
 have one birth at a time; the child's infancy runs in the main process and its learner batches go
 through the executor.
 """
@@ -49,6 +50,7 @@ from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
+from genome.errors import TolError
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""
@@ -124,13 +126,37 @@ def life_settings(config: EvolveConfig) -> LifeSettings:
 def body_signature(row: IndividualRow) -> frozenset[str]:
     """The body as a set of ``"<slot path>:<module type>"`` entries (one per module gene; a CPPN
     body's genes are the tree it grows)."""
+    return module_genes(row.body_genome, source=f"individual {row.id} body")
+
+
+def module_genes(body_json: str, *, source: str) -> frozenset[str]:
+    """The ``"<slot path>:<module type>"`` entries of a body genome (JSON of any encoding)."""
     from bodies.cppn_growth import grow_tree
     from genome.body import BodyGenome, iter_sites, path_name
     from genome.body_encoding import any_body_from_json
 
-    genome = any_body_from_json(row.body_genome, source=f"individual {row.id} body")
+    genome = any_body_from_json(body_json, source=source)
     body = genome if isinstance(genome, BodyGenome) else grow_tree(genome)
     return frozenset(f"{path_name(s.path)}:{s.gene.module_type}" for s in iter_sites(body.root))
+
+
+def expected_cost(conception: Conception) -> tuple[int, int]:
+    """How costly the life of ``conception`` is expected to be: (active joints, modules) of its
+    developed body, (0, 0) for a body that does not develop. The active joints predict a life's
+    time best (rank correlation 0.80 over the default run's lives, modules 0.66).
+
+    A generation's lives start in this order, the costliest first (longest processing time
+    first), so that the last life of a generation rarely runs alone while the other workers wait
+    at the generation's end. Only the order of work depends on it, never a result.
+    """
+    from bodies.develop import develop
+    from genome.body_encoding import any_body_from_json
+
+    try:
+        plan = develop(any_body_from_json(conception.body_json, source="body genome"))
+    except TolError:
+        return (0, 0)
+    return (len(plan.active_joints), len(plan.modules))
 
 
 def diversity(rows: Sequence[IndividualRow], signature: Signature = body_signature) -> float:
@@ -260,14 +286,16 @@ class _Session:
         return row
 
     def live_all(self, conceptions: Sequence[Conception], generation: int) -> list[IndividualRow]:
-        """Rows of all ``conceptions``: stored ones, and the others lived in parallel."""
+        """Rows of all ``conceptions``: stored ones, and the others lived in parallel (started
+        costliest first, :func:`expected_cost`)."""
         pending = [c for c in conceptions if self.known(c) is None]
         if self.executor is None or len(pending) <= 1:
             for conception in pending:
                 self.commit(self.live_here(conception), generation)
         else:
+            costliest_first = sorted(pending, key=lambda c: (*(-n for n in expected_cost(c)), c.id))
             running: dict[Future[IndividualRow | LifeCheckpoint], Conception] = {
-                self.submit_part(c, self.checkpoint_of(c)): c for c in pending
+                self.submit_part(c, self.checkpoint_of(c)): c for c in costliest_first
             }
             while running:
                 done, _ = wait(running, return_when=FIRST_COMPLETED)
@@ -438,8 +466,10 @@ __all__ = [
     "dies",
     "diversity",
     "evolve",
+    "expected_cost",
     "generation_row",
     "life_settings",
+    "module_genes",
     "ranked",
     "survivors",
     "total_births",

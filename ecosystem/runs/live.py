@@ -11,12 +11,13 @@ from __future__ import annotations
 import socket
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 from urllib.parse import quote, urlparse
 
-import rerun as rr
-
-from ecosystem.runs.recorder import APPLICATION_ID
 from genome.errors import TolError
+
+if TYPE_CHECKING:
+    import rerun as rr
 
 DEFAULT_URL = "rerun+http://127.0.0.1:9876/proxy"
 """Where ``rerun`` (a native viewer) listens by default."""
@@ -60,6 +61,10 @@ def check_viewer_answers(url: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None
 def send_recording(url: str, path: Path, *, recording_id: str) -> bool:
     """Stream the recording file ``path`` to the viewer at ``url`` as recording ``recording_id``
     (what a resumed run recorded before); False when the viewer cannot be reached."""
+    import rerun as rr
+
+    from ecosystem.runs.recorder import APPLICATION_ID
+
     stream = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
     stream.set_sinks(rr.GrpcSink(url))
     try:
@@ -92,6 +97,10 @@ class LiveViewer:
               ) -> LiveViewer:
         """Serve a viewer from this process: gRPC on ``grpc_port`` and (unless ``web_port`` is
         None) the web viewer on ``web_port``, both on all interfaces of this machine."""
+        import rerun as rr
+
+        from ecosystem.runs.recorder import APPLICATION_ID
+
         server = rr.RecordingStream(APPLICATION_ID, recording_id="live-server")
         try:
             url = server.serve_grpc(grpc_port=grpc_port)

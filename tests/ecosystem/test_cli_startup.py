@@ -1,0 +1,52 @@
+"""``tol`` imports only the chosen command's module: ``--version`` and ``--help`` are instant, and
+a command does not load the libraries of the others."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from ecosystem.cli.main import chosen_command
+
+HEAVY = ("rerun", "pybullet", "scipy", "numpy", "dask")
+
+
+def imported_after(argv: list[str], names: tuple[str, ...]) -> list[str]:
+    """Which of ``names`` a fresh interpreter has imported after ``tol argv`` (exit code 0)."""
+    script = (
+        "import sys\n"
+        "from ecosystem.cli.main import main\n"
+        f"code = main({argv!r})\n"
+        f"print(code, *[n for n in {names!r} if n in sys.modules])\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            check=True)
+    code, *loaded = result.stdout.split("\n")[-2].split()
+    assert code == "0"
+    return loaded
+
+
+def test_version_and_help_import_no_library() -> None:
+    assert imported_after(["--version"], HEAVY) == []
+    assert imported_after(["--help"], HEAVY) == []
+
+
+def test_a_command_imports_its_own_module_only() -> None:
+    loaded = imported_after(["learn", "--help"], ("ecosystem.cli.learn", "ecosystem.cli.evolve",
+                                                  "ecosystem.cli.arena", "rerun", "dask"))
+    assert loaded == ["ecosystem.cli.learn"]
+
+
+@pytest.mark.parametrize(("argv", "command"), [
+    (["evolve", "--run", "R"], "evolve"),
+    (["--version"], None),
+    (["nosuch", "x"], None),
+    ([], None),
+    (["-h", "learn"], "learn"),
+])
+def test_the_chosen_command_is_the_first_word_that_is_no_option(
+    argv: list[str], command: str | None
+) -> None:
+    assert chosen_command(argv) == command
