@@ -30,8 +30,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from concurrent.futures import Executor
-from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
@@ -161,6 +159,8 @@ def run_evolve(args: argparse.Namespace) -> int:
     """
     from ecosystem.experiment.config import check_components, config_to_toml
     from ecosystem.experiment.store import RunStore, check_new_run_directory
+    from ecosystem.runs.evolution import growing_recording
+    from ecosystem.runs.executors import open_execution
 
     check_live_arguments(args)
     config = requested_config(args)
@@ -179,14 +179,14 @@ def run_evolve(args: argparse.Namespace) -> int:
     _announce(config)
     try:
         check_live_recording(args, config.recording.rrd)
-        with live_viewer(args) as live, _executor(config) as executor:
+        with live_viewer(args) as live, open_execution(config.execution) as executor:
             if store is None:
                 store = RunStore.create(directory, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and the copy
             print(f"run directory: {directory}", flush=True)
-            recording = _recording(store, config, None if live is None else live.url,
-                                   executor)
+            recording = growing_recording(store, config, executor,
+                                          None if live is None else live.url)
             final = _evolve_in(store, config, executor, recording)
     finally:
         if store is not None:
@@ -213,72 +213,22 @@ def _config_source(args: argparse.Namespace) -> str:
 
 def resumed_config(store: Any, args: argparse.Namespace) -> EvolveConfig:
     """The stored config with the runtime overrides; ConfigError if the experiment changed."""
-    from ecosystem.experiment.config import (
-        RUNTIME_SECTIONS,
-        ConfigError,
-        identity_differences,
-        parse_config,
-    )
-    from ecosystem.life.learner_setup import with_learner_options
+    from ecosystem.runs.evolution import resumed_config as with_runtime_of
+    from ecosystem.runs.evolution import stored_config
 
-    stored = with_learner_options(  # a run stored without its tuned options compares the same
-        parse_config(store.config_toml, source=f"{store.directory}/config.toml")
-    )
-    requested = requested_config(args, base=stored)
-    changed = identity_differences(stored, requested)
-    if changed:
-        raise ConfigError(
-            f"cannot resume {store.directory} with a changed experiment: {'; '.join(changed)}"
-        )
-    runtime = {name: getattr(requested, name) for name in RUNTIME_SECTIONS}
-    return EvolveConfig(**{**{n: getattr(stored, n) for n in _sections()}, **runtime})
-
-
-def _sections() -> tuple[str, ...]:
-    import dataclasses
-
-    return tuple(f.name for f in dataclasses.fields(EvolveConfig))
+    stored = stored_config(store)
+    return with_runtime_of(stored, requested_config(args, base=stored), store.directory)
 
 
 def _evolve_in(store: Any, config: EvolveConfig, executor: Any, recording: Any) -> list[Any]:
-    from ecosystem.life.individual import live
-    from ecosystem.life.population import evolve, total_births
-    from ecosystem.life.reproduction import Breeder
+    from ecosystem.life.population import total_births
+    from ecosystem.runs.evolution import evolve_stored_run
 
     with RunProgressBar(total_births(config)) as bar:
-        return evolve(
-            config,
-            store,
-            conceiver=Breeder(config=config),
-            live=live,
-            executor=executor,
-            progress=bar.update,
+        return evolve_stored_run(
+            config, store, executor, progress=bar.update,
             on_generation=None if recording is None else recording.generation_stored,
         )
-
-
-def _executor(config: EvolveConfig) -> AbstractContextManager[Executor | None]:
-    """The executor of the ``[execution]`` section (see ``ecosystem.runs.executors``)."""
-    from ecosystem.runs.executors import open_executor
-
-    execution = config.execution
-    scheduler = execution.scheduler or None
-    workers = None if scheduler is not None else execution.workers
-    return open_executor(execution.executor, workers=workers, scheduler=scheduler)
-
-
-def _recording(store: Any, config: EvolveConfig, live_url: str | None,
-               executor: Executor | None) -> Any:
-    """The run recording (None when ``recording.rrd`` is off), holding every generation stored
-    so far (a resumed run records what a kill left unrecorded); its episodes re-simulated
-    through the run's executor."""
-    if not config.recording.rrd:
-        return None
-    from ecosystem.runs.run_recording import RunRecording
-
-    recording = RunRecording(store, config, live_url=live_url, executor=executor)
-    recording.catch_up()
-    return recording
 
 
 def _print_outcome(directory: Path, final: list[Any], rrd: Path | None) -> None:

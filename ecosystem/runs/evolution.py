@@ -27,12 +27,15 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ecosystem.experiment.config import ConfigError, EvolveConfig
 from ecosystem.experiment.store import IndividualRow, RunStore
-from ecosystem.life.population import ProgressCallback
+from ecosystem.life.population import GenerationCallback, ProgressCallback
 from genome.errors import TolError
+
+if TYPE_CHECKING:
+    from ecosystem.runs.run_recording import RunRecording
 
 ConfigSource = EvolveConfig | str | os.PathLike[str]
 """An experiment: a config object, or the path of its TOML file."""
@@ -119,25 +122,69 @@ def checked_config(config: ConfigSource | None) -> EvolveConfig:
 
 
 def _resumed_config(store: RunStore, config: ConfigSource | None) -> EvolveConfig:
-    """The stored config, with the runtime sections of ``config``; ConfigError if ``config`` is
-    another experiment."""
-    from ecosystem.experiment.config import RUNTIME_SECTIONS, identity_differences, parse_config
-    from ecosystem.life.learner_setup import with_learner_options
-
-    stored = with_learner_options(
-        parse_config(store.config_toml, source=f"{store.directory}/config.toml")
-    )
+    """The stored config, with the runtime sections of ``config`` (None: as stored)."""
+    stored = stored_config(store)
     if config is None:
         return stored
-    requested = checked_config(config)
+    return resumed_config(stored, checked_config(config), store.directory)
+
+
+def stored_config(store: RunStore) -> EvolveConfig:
+    """The experiment a run holds, with the learners' tuned options merged in (as a run made
+    today stores them, so that an older run compares the same)."""
+    from ecosystem.experiment.config import parse_config
+    from ecosystem.life.learner_setup import with_learner_options
+
+    return with_learner_options(
+        parse_config(store.config_toml, source=f"{store.directory}/config.toml")
+    )
+
+
+def resumed_config(stored: EvolveConfig, requested: EvolveConfig, directory: Path) -> EvolveConfig:
+    """``stored`` with the runtime sections (``[execution]``, ``[recording]``) of ``requested``;
+    ConfigError naming the keys if ``requested`` is another experiment."""
+    from ecosystem.experiment.config import RUNTIME_SECTIONS, identity_differences
+
     changed = identity_differences(stored, requested)
     if changed:
         raise ConfigError(
-            f"cannot resume {store.directory} with a changed experiment: {'; '.join(changed)}"
+            f"cannot resume {directory} with a changed experiment: {'; '.join(changed)}"
         )
     return dataclasses.replace(
         stored, **{name: getattr(requested, name) for name in RUNTIME_SECTIONS}
     )
+
+
+def evolve_stored_run(
+    config: EvolveConfig,
+    store: RunStore,
+    executor: Executor | None,
+    *,
+    progress: ProgressCallback | None = None,
+    on_generation: GenerationCallback | None = None,
+) -> list[IndividualRow]:
+    """The population of ``config`` evolved (or resumed) in ``store`` with the project's
+    breeder and lives (:func:`ecosystem.life.population.evolve`); the final population."""
+    from ecosystem.life.individual import live
+    from ecosystem.life.population import evolve
+    from ecosystem.life.reproduction import Breeder
+
+    return evolve(config, store, conceiver=Breeder(config=config), live=live, executor=executor,
+                  progress=progress, on_generation=on_generation)
+
+
+def growing_recording(store: RunStore, config: EvolveConfig, executor: Executor | None,
+                      live_url: str | None = None) -> RunRecording | None:
+    """The run recording that grows with every stored generation (None when ``recording.rrd``
+    is off), caught up with what the store holds (a resumed run records what a kill left
+    unrecorded; :mod:`ecosystem.runs.run_recording`); ``live_url`` also streams it."""
+    if not config.recording.rrd:
+        return None
+    from ecosystem.runs.run_recording import RunRecording
+
+    recording = RunRecording(store, config, live_url=live_url, executor=executor)
+    recording.catch_up()
+    return recording
 
 
 def _run(
@@ -149,9 +196,7 @@ def _run(
     """Open the executor, create the run (``target`` a new directory) or take the opened one,
     evolve, recording each generation as it is stored; the store is closed whatever happens."""
     from ecosystem.experiment.config import config_to_toml
-    from ecosystem.life.individual import live
-    from ecosystem.life.population import best_of, evolve
-    from ecosystem.life.reproduction import Breeder
+    from ecosystem.life.population import best_of
 
     store = target if isinstance(target, RunStore) else None
     try:
@@ -161,12 +206,11 @@ def _run(
                 store = RunStore.create(target, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and copy
-            recording = _recording(store, config, running)
+            recording = growing_recording(store, config, running)
             try:
-                final = evolve(config, store, conceiver=Breeder(config=config), live=live,
-                               executor=running, progress=progress,
-                               on_generation=None if recording is None
-                               else recording.generation_stored)
+                final = evolve_stored_run(config, store, running, progress=progress,
+                                          on_generation=None if recording is None
+                                          else recording.generation_stored)
             except BrokenProcessPool as error:  # only a caller's pool: ours retries
                 raise EvolutionError(
                     f"the worker processes of the executor passed died ({error}); a pool that "
@@ -186,30 +230,15 @@ def _run(
 @contextmanager
 def _executor_of(config: EvolveConfig, executor: Executor | None) -> Iterator[Executor | None]:
     """The caller's executor (left open), or the one of ``config.execution`` (closed after)."""
-    from ecosystem.runs.executors import open_executor
+    from ecosystem.runs.executors import open_execution
     from ecosystem.runs.worker_start import single_blas_thread
 
     if executor is not None:
         with single_blas_thread():
             yield executor
         return
-    execution = config.execution
-    scheduler = execution.scheduler or None
-    workers = None if scheduler is not None else execution.workers
-    with open_executor(execution.executor, workers=workers, scheduler=scheduler) as opened:
+    with open_execution(config.execution) as opened:
         yield opened
-
-
-def _recording(store: RunStore, config: EvolveConfig, executor: Executor | None) -> Any:
-    """The run recording that grows with every stored generation (None when ``recording.rrd``
-    is off), caught up with what the store holds (:mod:`ecosystem.runs.run_recording`)."""
-    if not config.recording.rrd:
-        return None
-    from ecosystem.runs.run_recording import RunRecording
-
-    recording = RunRecording(store, config, executor=executor)
-    recording.catch_up()
-    return recording
 
 
 def _refuse_inside_a_starting_worker() -> None:
@@ -230,4 +259,14 @@ def _refuse_inside_a_starting_worker() -> None:
         )
 
 
-__all__ = ["ConfigSource", "EvolutionError", "EvolutionRun", "checked_config", "run_evolution"]
+__all__ = [
+    "ConfigSource",
+    "EvolutionError",
+    "EvolutionRun",
+    "checked_config",
+    "evolve_stored_run",
+    "growing_recording",
+    "resumed_config",
+    "run_evolution",
+    "stored_config",
+]

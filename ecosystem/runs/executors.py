@@ -47,7 +47,7 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from ecosystem.runs.worker_start import (
     initialize_worker,
@@ -56,6 +56,9 @@ from ecosystem.runs.worker_start import (
     worker_ready,
 )
 from genome.errors import TolError
+
+if TYPE_CHECKING:
+    from ecosystem.experiment.config import ExecutionConfig
 
 ExecutorKind = Literal["local", "dask"]
 EXECUTOR_KINDS: tuple[str, ...] = ("local", "dask")
@@ -137,6 +140,14 @@ def open_executor(
     if kind == "local" and workers == 1 and scheduler is None:
         return _with_single_blas_thread(nullcontext(None))
     return _with_single_blas_thread(make_executor(kind, workers=workers, scheduler=scheduler))
+
+
+def open_execution(execution: ExecutionConfig) -> AbstractContextManager[Executor | None]:
+    """:func:`open_executor` of a config's ``[execution]`` section (a scheduler address decides
+    the workers itself)."""
+    scheduler = execution.scheduler or None
+    workers = None if scheduler is not None else execution.workers
+    return open_executor(execution.executor, workers=workers, scheduler=scheduler)
 
 
 @contextmanager
@@ -393,6 +404,7 @@ __all__ = [
     "check_scheduler_address",
     "default_workers",
     "make_executor",
+    "open_execution",
     "open_executor",
     "safe_start_method",
 ]

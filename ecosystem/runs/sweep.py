@@ -224,17 +224,17 @@ def _growing_recording(store: RunStore, config: EvolveConfig, executor: Executor
                        lock: threading.Lock) -> Callable[[GenerationRow], None] | None:
     """The run recording's per-generation hook, caught up with what the store holds (None when
     ``recording.rrd`` is off)."""
-    if not config.recording.rrd:
-        return None
-    from ecosystem.runs.run_recording import RunRecording
+    from ecosystem.runs.evolution import growing_recording
 
-    growing = RunRecording(store, config, executor=executor)
     with lock:
-        growing.catch_up()
+        growing = growing_recording(store, config, executor)
+    if growing is None:
+        return None
+    recording = growing
 
     def generation_stored(row: GenerationRow) -> None:
         with lock:
-            growing.generation_stored(row)
+            recording.generation_stored(row)
 
     return generation_stored
 
@@ -242,14 +242,14 @@ def _growing_recording(store: RunStore, config: EvolveConfig, executor: Executor
 def _open_store(path: Path, config: EvolveConfig, state: RunState) -> RunStore:
     """The run's store for writing: created (``new``) or opened, its experiment checked to be
     the run's (SweepError naming the keys that differ)."""
-    from ecosystem.experiment.config import config_to_toml, identity_differences, parse_config
-    from ecosystem.life.learner_setup import with_learner_options
+    from ecosystem.experiment.config import config_to_toml, identity_differences
+    from ecosystem.runs.evolution import stored_config
 
     if state == "new":
         return RunStore.create(path, config_toml=config_to_toml(config))
     store = RunStore.open(path, writer=True)
     try:
-        stored = with_learner_options(parse_config(store.config_toml, source=f"{path}/config"))
+        stored = stored_config(store)
         changed = identity_differences(stored, config)
         if changed:
             raise SweepError(f"{path}: the run holds another experiment: {'; '.join(changed)}")
@@ -263,16 +263,14 @@ def _open_store(path: Path, config: EvolveConfig, state: RunState) -> RunStore:
 def _evolve_store(config: EvolveConfig, store: RunStore, executor: Executor | None,
                   stop: threading.Event,
                   on_generation: Callable[[GenerationRow], None] | None) -> None:
-    from ecosystem.life.individual import live
-    from ecosystem.life.population import RunProgress, evolve
-    from ecosystem.life.reproduction import Breeder
+    from ecosystem.life.population import RunProgress
+    from ecosystem.runs.evolution import evolve_stored_run
 
     def check_stop(_: RunProgress) -> None:
         if stop.is_set():
             raise _Stopped
 
-    evolve(config, store, conceiver=Breeder(config=config), live=live, executor=executor,
-           progress=check_stop, on_generation=on_generation)
+    evolve_stored_run(config, store, executor, progress=check_stop, on_generation=on_generation)
 
 
 def _finished(run: SweepRun, path: Path, state: RunState, started: float) -> RunOutcome:
