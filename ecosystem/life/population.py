@@ -241,6 +241,8 @@ class _Session:
     generations_stored: set[int]
     births_total: int
     checkpoints: dict[int, LifeCheckpoint]
+    """The infancy checkpoints found in the store when the session began (where unfinished
+    lives resume); a life's later checkpoints go to the store and straight on to its next part."""
     resumed: int = 0
     best_fitness: float = float("-inf")
 
@@ -337,8 +339,8 @@ class _Session:
         return (resume.evaluations if resume is not None else 0) + every
 
     def keep_checkpoint(self, checkpoint: LifeCheckpoint) -> None:
+        """Store the checkpoint of a life's finished part (replacing its previous one)."""
         self.store.save_checkpoint(checkpoint_row(checkpoint))
-        self.checkpoints[checkpoint.individual_id] = checkpoint
 
     def checkpoint_of(self, conception: Conception) -> LifeCheckpoint | None:
         """The stored checkpoint of ``conception``, checked to be the same genotype."""
