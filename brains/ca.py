@@ -169,16 +169,33 @@ class CaBrain:
         return genome
 
 
-def _move_targets(brain: CaBrain, previous: np.ndarray, states: np.ndarray,
-                  phase: float) -> np.ndarray:
-    """Joint targets (12,) in active-joint order, ``phase`` in [0, 1) of the move's period."""
+@dataclass(frozen=True, kw_only=True)
+class MoveTargets:
+    """The joint targets (12,) in active-joint order of one move between two configurations:
+    ``early`` before ``move_phase_fraction`` of the period, ``late`` after it (read-only)."""
+
+    early: np.ndarray
+    late: np.ndarray
+    move_phase_fraction: float
+
+    def at(self, phase: float) -> np.ndarray:
+        """The targets at ``phase`` in [0, 1) of the move's period."""
+        return self.early if phase < self.move_phase_fraction else self.late
+
+
+def move_targets(brain: CaBrain, previous: np.ndarray, states: np.ndarray) -> MoveTargets:
+    """The targets of the move from configuration ``previous`` to ``states`` (module doc): a
+    raising leg keeps its swing angle early on, a lowering leg keeps its lift angle."""
     disc = brain.disc
     swing, lift = np.asarray(disc.swing_rad), np.asarray(disc.lift_rad)
     s0, s1, l0, l1 = swing[previous], swing[states], lift[previous], lift[states]
-    early = phase < brain.move_phase_fraction
-    swing_target = np.where(early & (l1 > l0), s0, s1)
-    lift_target = np.where(early & (l1 < l0), l0, l1)
-    return np.stack([swing_target, lift_target], axis=-1).reshape(-1)
+    early = np.stack([np.where(l1 > l0, s0, s1), np.where(l1 < l0, l0, l1)], axis=-1)
+    late = np.stack([s1, l1], axis=-1)
+    targets = early.reshape(-1), late.reshape(-1)
+    for array in targets:
+        array.flags.writeable = False
+    return MoveTargets(early=targets[0], late=targets[1],
+                       move_phase_fraction=brain.move_phase_fraction)
 
 
 @dataclass(kw_only=True)
@@ -189,11 +206,15 @@ class ZoneMoves:
     previous: np.ndarray
     states: np.ndarray
     time_s: float = 0.0
+    _targets: MoveTargets = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._targets = move_targets(self.brain, self.previous, self.states)
 
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
         phase = self.time_s / self.brain.automaton_period_s
         self.time_s += dt_s
-        return _move_targets(self.brain, self.previous, self.states, min(phase, 0.999))
+        return self._targets.at(min(phase, 0.999))
 
 
 @dataclass(kw_only=True)
@@ -205,6 +226,9 @@ class CaController:
     time_s: float = 0.0
     history: list[np.ndarray] = field(default_factory=list)
     """The configuration of every automaton step so far, the initial one first."""
+    _targets: MoveTargets = field(init=False, repr=False)
+    _targets_step: int = field(default=-1, init=False, repr=False)
+    """The automaton step whose move ``_targets`` holds (-1: none yet)."""
 
     def __post_init__(self) -> None:
         self.history.append(self.brain.initial)
@@ -216,12 +240,19 @@ class CaController:
     def control(self, dt_s: float, sensors: Sensors) -> np.ndarray:
         period = self.brain.automaton_period_s
         step = int(self.time_s / period + 1e-9)
-        while len(self.history) <= step:
-            self.history.append(step_states(self.table, self.history[-1], self.brain.disc))
+        if step != self._targets_step:
+            self._start_move(step)
         phase = self.time_s / period - step
         self.time_s += dt_s
+        return self._targets.at(phase)
+
+    def _start_move(self, step: int) -> None:
+        """Extend the history to ``step`` and compute that step's move targets once."""
+        while len(self.history) <= step:
+            self.history.append(step_states(self.table, self.history[-1], self.brain.disc))
         previous = self.history[max(step - 1, 0)]
-        return _move_targets(self.brain, previous, self.history[step], phase)
+        self._targets = move_targets(self.brain, previous, self.history[step])
+        self._targets_step = step
 
 
 def make_ca_brain(plan: BodyPlan, **options: object) -> CaBrain:
@@ -236,4 +267,12 @@ def make_ca_brain(plan: BodyPlan, **options: object) -> CaBrain:
         raise BrainError(f"brain 'ca': bad options {sorted(options)}: {error}") from None
 
 
-__all__ = ["DEFAULT_INITIAL", "CaBrain", "CaController", "ZoneMoves", "make_ca_brain"]
+__all__ = [
+    "DEFAULT_INITIAL",
+    "CaBrain",
+    "CaController",
+    "MoveTargets",
+    "ZoneMoves",
+    "make_ca_brain",
+    "move_targets",
+]
