@@ -16,12 +16,25 @@ from ecosystem.experiment.config import (
     parse_config,
     with_overrides,
 )
+from tests.ecosystem.tiny_evolve import tiny_evolve_toml
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_builtin_defaults_are_experiments_default_toml() -> None:
     assert load_config(ROOT / "experiments" / "default.toml") == EvolveConfig()
+
+
+def test_the_tiny_end_to_end_experiment_is_the_default_one_cut_down() -> None:
+    tiny = parse_config(tiny_evolve_toml({"experiment.seed": 5, "recording.rrd": False}))
+    assert tiny == with_overrides(EvolveConfig(), {
+        "experiment.name": "tiny", "experiment.seed": 5, "population.mu": 2,
+        "population.offspring": 2, "population.generations": 2, "body.max_modules": 5,
+        "infancy.evaluations": 2, "episode.seconds": 0.4, "episode.settle_s": 0.1,
+        "recording.rrd": False,
+    })
+    changed = parse_config(tiny_evolve_toml({"population.mu": 3, "experiment.name": "a \"b\""}))
+    assert (changed.population.mu, changed.experiment.name) == (3, 'a "b"')
 
 
 EVOLVE_EXPERIMENTS = ("default.toml", "steady_state.toml", "lamarck_vs_baldwin.toml")

@@ -18,28 +18,13 @@ import pytest
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.store import RunStore
+from tests.ecosystem.tiny_evolve import Scalar, tiny_evolve_toml, write_tiny_evolve
 
 ROOT = Path(__file__).resolve().parents[2]
 
-TINY = """
-[experiment]
-name = "tiny"
-seed = 5
-inheritance = "lamarckian"
-[population]
-mu = 2
-offspring = 2
-generations = 2
-[body]
-max_modules = 5
-[infancy]
-evaluations = 2
-[episode]
-seconds = 0.4
-settle_s = 0.1
-[execution]
-workers = 2
-"""
+TINY_SETTINGS: dict[str, Scalar] = {
+    "experiment.seed": 5, "experiment.inheritance": "lamarckian", "execution.workers": 2,
+}
 
 
 def essence(directory: Path) -> tuple[list[tuple[Any, ...]], list[tuple[Any, ...]]]:
@@ -57,9 +42,7 @@ def essence(directory: Path) -> tuple[list[tuple[Any, ...]], list[tuple[Any, ...
 
 @pytest.fixture(scope="module")
 def tiny_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("config") / "tiny.toml"
-    path.write_text(TINY)
-    return path
+    return write_tiny_evolve(tmp_path_factory.mktemp("config"), TINY_SETTINGS)
 
 
 @pytest.fixture(scope="module")
@@ -249,7 +232,7 @@ def test_bad_input_leaves_the_run_unchanged(
     assert "changed experiment: experiment.seed (run has 5, given 9)" in capsys.readouterr().err
     # resuming with a changed experiment file
     changed = tmp_path / "changed.toml"
-    changed.write_text(TINY.replace("mu = 2", "mu = 3"))
+    changed.write_text(tiny_evolve_toml({**TINY_SETTINGS, "population.mu": 3}))
     assert main(["evolve", str(changed), "--run", str(reference_run), "--resume"]) == 2
     assert "population.mu (run has 2, given 3)" in capsys.readouterr().err
     # a new run where a run already is

@@ -18,26 +18,11 @@ import pytest
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.store import RunStore
+from tests.ecosystem.tiny_evolve import Scalar, tiny_evolve_toml, write_tiny_evolve
 
 ROOT = Path(__file__).resolve().parents[2]
 
-TINY = """
-[experiment]
-name = "tiny"
-[population]
-mu = 2
-offspring = 2
-generations = 2
-[body]
-max_modules = 5
-[infancy]
-evaluations = 2
-[episode]
-seconds = 0.4
-settle_s = 0.1
-[recording]
-rrd = false
-"""
+TINY_SETTINGS: dict[str, Scalar] = {"recording.rrd": False}
 GRID = ["--seeds", "1-2", "--grid", "experiment.inheritance=lamarckian,baldwinian"]
 RUNS = [f"inheritance={mode}/seed-{seed}" for seed in (1, 2)
         for mode in ("lamarckian", "baldwinian")]
@@ -55,9 +40,7 @@ def essence(directory: Path) -> tuple[list[tuple[Any, ...]], list[tuple[Any, ...
 
 @pytest.fixture(scope="module")
 def tiny_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("config") / "tiny.toml"
-    path.write_text(TINY)
-    return path
+    return write_tiny_evolve(tmp_path_factory.mktemp("config"), TINY_SETTINGS)
 
 
 @pytest.fixture(scope="module")
@@ -257,7 +240,7 @@ def test_a_sweeps_runs_grow_their_recordings_as_tol_evolve_does(
     from tests.ecosystem.rrd_reading import rows_per_entity
 
     recorded = tmp_path / "recorded.toml"
-    recorded.write_text(TINY.replace("rrd = false", "rrd = true"))
+    recorded.write_text(tiny_evolve_toml({"recording.rrd": True}))
     out = tmp_path / "sweep"
     assert main(["replicate", str(recorded), "--seeds", "1", "--out", str(out),
                  "--workers", "1"]) == 0

@@ -30,27 +30,11 @@ from ecosystem.runs.run_recording import (
     settled_state,
 )
 from tests.ecosystem.rrd_reading import rows_per_entity, view_origins
+from tests.ecosystem.tiny_evolve import Scalar, write_tiny_evolve
 
 ROOT = Path(__file__).resolve().parents[2]
 
-TINY = """
-[experiment]
-name = "tiny"
-seed = 5
-[population]
-mu = 2
-offspring = 2
-generations = 2
-[body]
-max_modules = 5
-[infancy]
-evaluations = 2
-[episode]
-seconds = 0.4
-settle_s = 0.1
-[execution]
-workers = 1
-"""
+TINY_SETTINGS: dict[str, Scalar] = {"experiment.seed": 5, "execution.workers": 1}
 """Six individuals in generations 0, 1, 2; episodes of 0.4 s (13 samples at 30 Hz)."""
 
 
@@ -67,9 +51,7 @@ def free_port() -> int:
 
 @pytest.fixture(scope="module")
 def tiny_config(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    path = tmp_path_factory.mktemp("config") / "tiny.toml"
-    path.write_text(TINY)
-    return path
+    return write_tiny_evolve(tmp_path_factory.mktemp("config"), TINY_SETTINGS)
 
 
 @pytest.fixture(scope="module")
