@@ -3,7 +3,8 @@
     tol hexapod automaton [--seed 0] [--generations 150] [--start random|phase-locking]
                           [--shaping stepping|none] [--json]
     tol hexapod tripod    [--json]
-    tol hexapod ga        [--seed 0] [--generations 23] [--population 50] [--rrd OUT] [--json]
+    tol hexapod ga        [--seed 0] [--generations 23] [--population 50] [--workers K]
+                          [--rrd OUT] [--json]
     tol hexapod coop-q    [--seed 0] [--episodes 300] [--rrd OUT] [--json]
 
 ``automaton``: the pure automaton experiment (sec. 4): the GA (P 50, K 15, pm 0.005) on the
@@ -12,7 +13,9 @@ fraction of the 4096 initial configurations that reach the tripod within 50 step
 alone, see :mod:`ecosystem.studies.hexapod.automaton`), from random tables or from the
 hand-designed phase-locking table (``--start phase-locking``). ``tripod``:
 the hand-designed tripod's forward travel in a 30-step trial. ``ga``: the GA on the simulated
-hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials). ``coop-q``: cooperative Q-learning on it
+hexapod (sec. 5; P 50, K 15, pm 0.05, 30-step trials; ``--workers K`` runs each generation's
+trials on K worker processes, default all cores, 1 in this process, with the same result for
+any K; a progress bar on stderr counts the trials). ``coop-q``: cooperative Q-learning on it
 (sec. 7; 300 episodes of 10 steps). ``--json``: the numbers, ``curve`` (the GA's best
 distance per generation; coop-Q's odometer per learning step, m) and ``best_table`` (the best
 or the learned table, a list usable as ``tol simulate hexapod --brain ca --params``).
@@ -25,13 +28,16 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ecosystem.cli.arguments import positive_int, seed
+from ecosystem.cli.arguments import positive_int, seed, worker_count
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
+
+if TYPE_CHECKING:
+    from ecosystem.studies.hexapod.walking import WalkingGaProgress
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -48,6 +54,9 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     ga = sub.add_parser("ga", help="GA on the simulated hexapod (sec. 5)")
     ga.add_argument("--generations", type=positive_int, default=23, help="generations (23)")
     ga.add_argument("--population", type=positive_int, default=50, help="population (50)")
+    ga.add_argument("--workers", metavar="K", type=worker_count, default=None,
+                    help="worker processes for a generation's trials (all cores)")
+    ga.set_defaults(executor="local", scheduler=None)  # tol learn --learner ga sets them
     coop = sub.add_parser("coop-q", help="cooperative Q-learning on the hexapod (sec. 7)")
     coop.add_argument("--episodes", type=positive_int, default=300, help="episodes (300)")
     for p in (automaton, ga, coop):
@@ -106,16 +115,29 @@ def tripod(args: argparse.Namespace) -> dict[str, Any]:
             "automaton_period_s": settings.automaton_period_s}
 
 
+class _TrialsBar(StderrProgress):
+    """The walking GA's trials simulated, and the longest travel so far."""
+
+    def __init__(self) -> None:
+        super().__init__(1, head="hexapod GA", count_label="trials")
+
+    def update(self, event: WalkingGaProgress) -> None:
+        self.progress.update(self.task, completed=event.trials_done, total=event.trials_total,
+                             best=f"{event.best_m:.3f} m")
+
+
 def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     from bodies.library import reference_plan
+    from ecosystem.runs.executors import open_executor
     from ecosystem.studies.hexapod.walking import WalkSettings, evolve_walking, is_tripod_table
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
-    with StderrProgress(args.generations, head="hexapod GA") as bar:
+    executor_context = open_executor(args.executor, workers=args.workers,
+                                     scheduler=args.scheduler)
+    with executor_context as executor, _TrialsBar() as bar:
         result = evolve_walking(plan, settings, args.seed, generations=args.generations,
-                                population=args.population,
-                                progress=lambda g, best: bar.show(g, best=f"{best:.3f} m"),
-                                **options)
+                                population=args.population, executor=executor,
+                                progress=bar.update, **options)
     if args.rrd is not None:
         _record(args.rrd, result.best_table, {"best_m": result.best_per_generation,
                                               "mean_m": result.mean_per_generation})
@@ -186,7 +208,9 @@ def learn_command(args: argparse.Namespace, options: dict[str, Any]) -> int:
         raise UserError(f"brain 'ca' learns with ga or coop-q, not {args.learner!r}")
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
-    namespace = argparse.Namespace(seed=args.seed, rrd=args.rrd, json=args.json)
+    namespace = argparse.Namespace(seed=args.seed, rrd=args.rrd, json=args.json,
+                                   workers=args.workers, executor=args.executor,
+                                   scheduler=args.scheduler)
     if args.learner == "ga":
         namespace.generations = int(options.pop("generations", 23))
         namespace.population = int(options.pop("population", 50))

@@ -6,7 +6,9 @@
   measured net distance on the treadmill).
 * :func:`evolve_walking`: the GA of sec. 5 (P = 50, K = 15, pm = 0.05, T = 30 steps, every
   individual from the same stance). Kept tables are not re-run: the simulation is
-  deterministic (:class:`learners.table_ga.TableGA`).
+  deterministic (:class:`learners.table_ga.TableGA`). A generation's trials are independent:
+  with an executor (:func:`ecosystem.runs.executors.open_executor`) they run on its workers,
+  each in a fresh world, with the same distances as one after the other in one reused world.
 * :func:`learn_coop_q`: cooperative Q-learning of sec. 7 (:mod:`learners.coop_q`) on the robot,
   driven by :func:`ecosystem.life.online.live_online`: a window is one automaton step and its
   reward the forward progress; 300 episodes of 10 steps from ``BC BC BC`` (``BCCBBC`` in leg
@@ -17,7 +19,9 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, as_completed
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -101,32 +105,81 @@ class WalkingGaResult:
     wall_s: float
 
 
+@dataclass(frozen=True, kw_only=True)
+class WalkingGaProgress:
+    """What a progress display needs after each finished trial of :func:`evolve_walking`."""
+
+    trials_done: int
+    trials_total: int
+    generations_done: int
+    best_m: float
+    """The longest forward travel of the trials so far, m."""
+
+
+def walking_ga_trials(generations: int, population: int, keep: int) -> int:
+    """How many trials the GA runs: all P tables once, then the P - K children a generation."""
+    return population + (generations - 1) * (population - keep)
+
+
 def evolve_walking(plan: BodyPlan, settings: WalkSettings, seed: int, *, generations: int,
                    population: int = 50, keep: int = 15, mutation_rate: float = 0.05,
-                   progress: Callable[[int, float], None] | None = None) -> WalkingGaResult:
-    """The GA of sec. 5 on the simulated hexapod; deterministic from ``seed``."""
+                   executor: Executor | None = None,
+                   progress: Callable[[WalkingGaProgress], None] | None = None,
+                   ) -> WalkingGaResult:
+    """The GA of sec. 5 on the simulated hexapod; deterministic from ``seed``, whatever the
+    ``executor`` (None: the trials run in this process); ``progress`` after every trial."""
     started = time.perf_counter()
     size = discretization("binary").table_size
     learner = make_learner("ga", x0=np.zeros(size), bounds=(np.zeros(size), np.ones(size)),
                            rng=np.random.default_rng(seed), population=population, keep=keep,
                            mutation_rate=mutation_rate)
     assert isinstance(learner, TableGA)
-    with World(settings.episode().world, timestep_s=settings.timestep_s) as world:
-        for generation in range(generations):
+    total = walking_ga_trials(generations, population, keep)
+    trials, best = 0, float("-inf")
+
+    def finished(distance_m: float) -> None:
+        nonlocal trials, best
+        trials, best = trials + 1, max(best, distance_m)
+        if progress is not None:
+            progress(WalkingGaProgress(trials_done=trials, trials_total=total,
+                                       generations_done=learner.generation, best_m=best))
+
+    one_world: AbstractContextManager[World | None] = nullcontext(None) if executor else World(
+        settings.episode().world, timestep_s=settings.timestep_s)  # reused by in-process trials
+    with one_world as world:
+        for _ in range(generations):
             batch = learner.ask()
-            learner.tell(batch, [trial_distance(plan, t, settings, world) for t in batch])
-            if progress is not None:
-                progress(generation + 1, learner.history[-1].best)
-    best = learner.best
-    assert best is not None
+            learner.tell(batch, trial_distances(plan, batch, settings, world=world,
+                                                executor=executor, on_trial=finished))
+    best_table = learner.best
+    assert best_table is not None
     trial_s = settings.steps * settings.automaton_period_s + settings.settle_s
     return WalkingGaResult(
-        seed=seed, best_distance_m=best.fitness, best_table=np.asarray(best.parameters),
+        seed=seed, best_distance_m=best_table.fitness, best_table=np.asarray(best_table.parameters),
         best_per_generation=[g.best for g in learner.history],
         mean_per_generation=[g.mean for g in learner.history],
         evaluations=learner.evaluations, simulated_s=learner.evaluations * trial_s,
         wall_s=time.perf_counter() - started,
     )
+
+
+def trial_distances(plan: BodyPlan, tables: Sequence[np.ndarray], settings: WalkSettings, *,
+                    world: World | None = None, executor: Executor | None = None,
+                    on_trial: Callable[[float], None] | None = None) -> list[float]:
+    """:func:`trial_distance` of every table, in order: on ``executor``'s workers (each trial in
+    a fresh world), or in this process (in ``world`` if given); ``on_trial`` after each."""
+    if executor is None:
+        distances = []
+        for table in tables:
+            distances.append(trial_distance(plan, table, settings, world))
+            if on_trial is not None:
+                on_trial(distances[-1])
+        return distances
+    futures = [executor.submit(trial_distance, plan, np.asarray(t), settings) for t in tables]
+    for future in as_completed(futures):
+        if on_trial is not None:
+            on_trial(future.result())
+    return [future.result() for future in futures]
 
 
 def hexapod_coop_q_problem(start: str = COOP_Q_START) -> CoopQProblem:
@@ -206,11 +259,14 @@ __all__ = [
     "COOP_Q_START",
     "CoopQResult",
     "WalkSettings",
+    "WalkingGaProgress",
     "WalkingGaResult",
     "evolve_walking",
     "hexapod_coop_q_problem",
     "is_tripod_table",
     "learn_coop_q",
     "trial_distance",
+    "trial_distances",
     "tripod_likeness",
+    "walking_ga_trials",
 ]
