@@ -23,6 +23,13 @@ check as a speed, and its height; see :mod:`ecosystem.sim.fitness`), independent
 ``sample_hz``. An invalid episode ends there with a reason and fitness 0; its arrays hold the
 valid samples before the failure.
 
+Stopping at a fall (``stop_at_fall``, fitness ``"walk"`` only): at :data:`CHECK_HZ` the tilt
+series so far is checked for a fall (:func:`~ecosystem.sim.walk_fitness.has_fallen`); the first
+check that sees one ends the episode there, with reason ``"ok"`` and its final sample. The walk
+fitness of a fallen episode is 0 whatever follows the fall, so the fitness is the one of the
+whole episode, in less time; the other terms (speed, variances) then cover the episode up to
+the fall.
+
 Locked joints (actuator failure): ``locked_joints`` are active-joint indices whose servos hold
 the angle they had at the start of the run, whatever the controller asks.
 
@@ -55,7 +62,7 @@ from ecosystem.sim.fitness import (
 )
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
-from ecosystem.sim.walk_fitness import WalkSettings, tilt_angles
+from ecosystem.sim.walk_fitness import WalkSettings, has_fallen, tilt_angles
 from ecosystem.sim.world import World, WorldSettings
 
 CHECK_HZ = 10.0
@@ -80,6 +87,8 @@ class EpisodeSettings:
       ``"flung"``.
     * ``exploding_joint_speed_rad_s``: a joint faster than this ends it as ``"exploding"``
       (servos top out near 6-10 rad/s).
+    * ``stop_at_fall``: end a ``"walk"`` episode at the check that sees the robot fallen (module
+      doc); the same fitness, shorter episodes.
     """
 
     seconds: float = 30.0
@@ -95,6 +104,7 @@ class EpisodeSettings:
     flung_height_m: float = 2.0
     exploding_joint_speed_rad_s: float = 100.0
     walk: WalkSettings = field(default_factory=WalkSettings)
+    stop_at_fall: bool = False
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.seconds) and self.seconds >= 0.0):
@@ -115,6 +125,9 @@ class EpisodeSettings:
                 f"({self.control_hz:g} Hz)"
             )
         check_fitness_name(self.fitness)
+        if self.stop_at_fall and self.fitness not in NEEDS_TILT:
+            raise SimError(f"EpisodeSettings.stop_at_fall needs fitness 'walk', "
+                           f"not {self.fitness!r}")
         if not self.position_gain > 0.0:
             raise SimError(f"EpisodeSettings.position_gain must be > 0, got {self.position_gain}")
         if any(int(i) != i or i < 0 for i in self.locked_joints):
@@ -276,6 +289,7 @@ class Simulation:
         reason, i = OK, 0
         every_pose = s.fitness in NEEDS_TILT
         poses = samples.control_poses
+        watch_fall, fall_checked = s.stop_at_fall, 0
         for i in range(n_control + 1):
             if read:
                 states = get_states(body, read, physicsClientId=client)
@@ -301,6 +315,9 @@ class Simulation:
                     reason = self._invalid(travel / per_check, z, fastest, finite)
                     break
                 last_x, last_y, last_z = x, y, z
+                if watch_fall and not last:
+                    last = self._fall_seen(poses, fall_checked)  # a fall ends the episode here
+                    fall_checked = len(poses)
             angles, velocities = np.array(angle_list), np.array(velocity_list)
             if last:
                 self._sample(samples, i * period, pose, angles, targets)
@@ -331,6 +348,16 @@ class Simulation:
                 step(physicsClientId=client)
         self.time_s += i * period
         return samples, reason, i
+
+    def _fall_seen(self, poses: list[tuple[Any, Any]], checked: int) -> bool:
+        """Whether the control poses after the first ``checked`` show a fall; one seen there is
+        confirmed on all of them, as the episode's fitness will compute it."""
+        start_height = float(poses[0][0][2])
+        tilts, heights = self._tilt_series(poses[checked:])
+        if not (len(heights) and has_fallen(tilts, heights, start_height, self.settings.walk)):
+            return False
+        tilts, heights = self._tilt_series(poses)
+        return has_fallen(tilts, heights, float(heights[0]), self.settings.walk)
 
     def _invalid(self, travel_m: float, height_m: float, fastest_rad_s: float, finite: bool) -> str:
         s = self.settings

@@ -71,6 +71,20 @@ def tilt_angles(orientations_xyzw: np.ndarray) -> np.ndarray:
     ])
 
 
+def has_fallen(
+    tilts_rad: np.ndarray, heights_m: np.ndarray, start_height_m: float, settings: WalkSettings
+) -> bool:
+    """Whether any step of a tilt series (n >= 1, 3 as :func:`tilt_angles`; rad) and its base
+    heights (n,; m) is a fall: tilted too far, or sunk below the fraction of ``start_height_m``.
+
+    A fall stays a fall: whatever follows it, :func:`walk_fitness` is 0.
+    """
+    return (
+        float(np.max(tilts_rad[:, 2])) > settings.fall_tilt_rad
+        or float(np.min(heights_m)) < settings.fall_height_fraction * start_height_m
+    )
+
+
 def walk_terms(
     tilts_rad: np.ndarray,
     heights_m: np.ndarray,
@@ -86,10 +100,7 @@ def walk_terms(
     speed = 100.0 * dx_m / duration_s if duration_s > 0.0 else 0.0
     sigma_fb = float(np.var(tilts[:, 0])) if len(tilts) else 0.0
     sigma_lr = float(np.var(tilts[:, 1])) if len(tilts) else 0.0
-    fell = bool(len(tilts)) and (
-        float(np.max(tilts[:, 2])) > settings.fall_tilt_rad
-        or float(np.min(heights)) < settings.fall_height_fraction * float(heights[0])
-    )
+    fell = bool(len(tilts)) and has_fallen(tilts, heights, float(heights[0]), settings)
     stability = -(settings.beta * sigma_fb / settings.sigma_fb_max_rad2
                   + (1.0 - settings.beta) * sigma_lr / settings.sigma_lr_max_rad2)
     return {
@@ -110,4 +121,4 @@ def walk_fitness(terms: Mapping[str, float]) -> float:
     return float(terms["speed_score"] + terms["stability_score"])
 
 
-__all__ = ["WalkSettings", "tilt_angles", "walk_fitness", "walk_terms"]
+__all__ = ["WalkSettings", "has_fallen", "tilt_angles", "walk_fitness", "walk_terms"]

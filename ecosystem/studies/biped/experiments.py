@@ -3,8 +3,11 @@ surrogate framework (Fig. 4) against hill climbing from a random and from the ha
 (Fig. 6), and the hand-tuned against the learned pattern (Table II).
 
 Every evaluation is one 10-s episode of the walking engine with the ``walk`` fitness (eqs. 3-5),
-from a fresh world. The surrogate learner's design, surface, argmax and gradient ascent are
-deterministic (so is the simulation): it runs once, and its curve is the same for every seed.
+from a fresh world. A learner's evaluation ends at a fall (``stop_at_fall``: its fitness is 0
+whatever follows); Table II's episodes run their whole 10 s, since their speed and variances are
+reported even for a pattern that falls. The surrogate learner's design, surface, argmax and
+gradient ascent are deterministic (so is the simulation): it runs once, and its curve is the
+same for every seed.
 Hill climbing draws its neighbours (and, from a random start, the start) from the seed.
 Each function returns JSON-able dicts (speeds in cm/s, variances in rad^2).
 """
@@ -12,7 +15,7 @@ Each function returns JSON-able dicts (speeds in cm/s, variances in rad^2).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -45,7 +48,8 @@ class LearningBudget:
 
 
 class Evaluator:
-    """Patterns -> outcomes of the walk fitness on the biped, in one reused world."""
+    """Patterns -> outcomes of the walk fitness on the biped, in one reused world: whole
+    episodes (:meth:`outcome`), or the learners' fitness, ending at a fall (:meth:`fitness`)."""
 
     def __init__(self, settings: EpisodeSettings = EPISODE,
                  on_evaluation: Callable[[int, float], None] | None = None) -> None:
@@ -59,16 +63,19 @@ class Evaluator:
         self.count = 0
         self.on_evaluation = on_evaluation
 
-    def outcome(self, pattern: np.ndarray) -> Outcome:
+    def outcome(self, pattern: np.ndarray, *, stop_at_fall: bool = False) -> Outcome:
+        """The episode of ``pattern``, whole, or ended at a fall (the same fitness)."""
         self.count += 1
         controller = self.brain.controller(np.asarray(pattern, dtype=float))
-        outcome = run_episode(self.plan, controller, self.settings, world=self._world)
+        settings = replace(self.settings, stop_at_fall=stop_at_fall)
+        outcome = run_episode(self.plan, controller, settings, world=self._world)
         if self.on_evaluation is not None:
             self.on_evaluation(self.count, float(outcome.fitness))
         return outcome
 
     def fitness(self, pattern: np.ndarray) -> float:
-        return float(self.outcome(pattern).fitness)
+        """The walk fitness of ``pattern``, from an episode that ends at a fall."""
+        return float(self.outcome(pattern, stop_at_fall=True).fitness)
 
     def close(self) -> None:
         self._world.close()
