@@ -35,6 +35,7 @@ import numpy as np
 from ecosystem.cli.arguments import positive_int, seed, worker_count
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.workload import announce_work
 
 if TYPE_CHECKING:
     from ecosystem.studies.hexapod.walking import WalkingGaProgress
@@ -129,9 +130,18 @@ class _TrialsBar(StderrProgress):
 def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     from bodies.library import reference_plan
     from ecosystem.runs.executors import open_executor
-    from ecosystem.studies.hexapod.walking import WalkSettings, evolve_walking, is_tripod_table
+    from ecosystem.studies.hexapod.walking import (
+        WalkSettings,
+        evolve_walking,
+        is_tripod_table,
+        walking_ga_trials,
+    )
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
+    keep = min(int(options.get("keep", 15)), args.population)  # the learner checks it
+    announce_work("hexapod ga", episodes=walking_ga_trials(args.generations, args.population, keep),
+                  episode_s=settings.steps * settings.automaton_period_s,
+                  settle_s=settings.settle_s)
     executor_context = open_executor(args.executor, workers=args.workers,
                                      scheduler=args.scheduler)
     with executor_context as executor, _TrialsBar() as bar:

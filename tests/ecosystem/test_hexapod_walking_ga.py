@@ -76,3 +76,20 @@ def test_learn_ga_on_two_workers_is_the_run_in_this_process(capsys, plan):
 def test_hexapod_ga_refuses_zero_workers(capsys):
     assert main(["hexapod", "ga", "--workers", "0"]) == 2
     assert "argument --workers: must be an integer in [1," in capsys.readouterr().err
+
+
+class _Stopped(Exception):
+    """Raised in place of the GA, once the command has said what it is about to run."""
+
+
+def test_a_very_long_ga_is_announced_before_it_starts(capsys, monkeypatch):
+    import ecosystem.studies.hexapod.walking as walking
+
+    def not_run(*args: object, **kwargs: object) -> None:
+        raise _Stopped
+
+    monkeypatch.setattr(walking, "evolve_walking", not_run)
+    with pytest.raises(_Stopped):
+        main(["hexapod", "ga", "--generations", "5000", "--workers", "1"])
+    trials = walking_ga_trials(5000, 50, 15)
+    assert f"tol hexapod ga: note: a large request, {trials:,} episodes" in capsys.readouterr().err
