@@ -206,7 +206,7 @@ class ZoneMoves:
     previous: np.ndarray
     states: np.ndarray
     time_s: float = 0.0
-    _targets: MoveTargets = field(init=False, repr=False)
+    _targets: MoveTargets = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self._targets = move_targets(self.brain, self.previous, self.states)
@@ -226,8 +226,8 @@ class CaController:
     time_s: float = 0.0
     history: list[np.ndarray] = field(default_factory=list)
     """The configuration of every automaton step so far, the initial one first."""
-    _targets: MoveTargets = field(init=False, repr=False)
-    _targets_step: int = field(default=-1, init=False, repr=False)
+    _targets: MoveTargets = field(init=False, repr=False, compare=False)
+    _targets_step: int = field(default=-1, init=False, repr=False, compare=False)
     """The automaton step whose move ``_targets`` holds (-1: none yet)."""
 
     def __post_init__(self) -> None:
