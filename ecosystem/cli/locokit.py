@@ -1,11 +1,12 @@
 """``tol locokit``: the LocoKit quadruped experiments of paper 000.
 
     tol locokit learn   [--trials 5] [--iterations 100] [--playback-windows 6] [--seed 0]
-                        [--workers K] [--rrd OUT] [--json]
+                        [--boom] [--spsa-a A] [--workers K] [--rrd OUT] [--json]
     tol locokit failure [--which hind-leg|knees|both] [--trials 5] [--iterations 100]
-                        [--failure-iterations 50] [--seed 0] [--workers K] [--rrd OUT] [--json]
-    tol locokit legs    [--narrow] [--leg-iterations 200] [--iterations 100] [--seed 0]
+                        [--failure-iterations 50] [--seed 0] [--boom] [--spsa-a A]
                         [--workers K] [--rrd OUT] [--json]
+    tol locokit legs    [--narrow] [--leg-iterations 200] [--iterations 100] [--seed 0]
+                        [--boom] [--spsa-a A] [--workers K] [--rrd OUT] [--json]
     tol locokit leg-extremes [--leg-iterations 100] [--seed 0] [--json]
 
 ``learn``: online gait learning against the fixed gaits (Table 1): velocities in cm/s of the
@@ -13,7 +14,9 @@ all-zero start, the paper's trot vector, our diagonal trot, and per trial the le
 playback velocity. ``failure``: velocity before a failure, after it without and with learning
 (sec. 6.2). ``legs``: SPSA on the six stick lengths (eq. 8 before/after) and the optimized
 legs walking in PyBullet (sec. 6.3-6.4). ``leg-extremes``: A_max, S_max, L_min of eq. 8 by
-separate optimizations. ``--rrd OUT`` writes a Rerun recording of the (first) robot's life while
+separate optimizations. ``--boom`` mounts the robot on paper 000's boom (sec. 5.1: 665 g of lift,
+no sideways motion or yaw, no falls; reward = distance along the circle); ``--spsa-a`` sets
+SPSA's gain a (0.0006). ``--rrd OUT`` writes a Rerun recording of the (first) robot's life while
 it learns. ``--json`` prints one JSON object instead of the table.
 
 The robot lives of an experiment (fixed gaits, learning trials, failure lives) are independent,
@@ -29,7 +32,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ecosystem.cli.arguments import positive_int, seed, worker_count
+from ecosystem.cli.arguments import positive_float, positive_int, seed, worker_count
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
@@ -59,6 +62,11 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
                        help=f"write a Rerun recording of the robot's life ({name})")
         p.add_argument("--workers", metavar="K", type=worker_count, default=None,
                        help="worker processes for the independent robot lives (all cores)")
+        p.add_argument("--boom", action="store_true",
+                       help="mount the robot on the paper's boom (665 g lift, no sideways "
+                            "motion or yaw, radius 1.5 m)")
+        p.add_argument("--spsa-a", type=positive_float, default=0.0006, metavar="A",
+                       help="SPSA gain a in unit-box coordinates (0.0006; the paper's 0.0015)")
     for p in (legs, extremes):
         p.add_argument("--leg-iterations", type=positive_int, default=None,
                        help="SPSA iterations on the leg lengths (legs 200, extremes 100)")
@@ -98,6 +106,7 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     from ecosystem.runs.executors import open_executor
     from ecosystem.studies.locokit import experiments as lk
     from ecosystem.studies.locokit.legs import LegSpsaSettings
+    from ecosystem.studies.locokit.robot import GaitSettings, on_boom
 
     with _StepsBar(args.experiment) as bar:
         if args.experiment == "leg-extremes":
@@ -108,19 +117,22 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
             iterations=args.iterations, playback_windows=args.playback_windows,
             failure_iterations=getattr(args, "failure_iterations", 50),
         )
+        gait = GaitSettings(spsa_a=args.spsa_a)
+        if args.boom:
+            gait = on_boom(gait)
         with open_executor("local", workers=args.workers) as executor:
             if args.experiment == "learn":
                 return lk.learning_experiment(
                     quadruped_plan(), trials=args.trials, seed=args.seed, budget=budget,
-                    rrd_path=args.rrd, executor=executor, progress=bar.update)
+                    settings=gait, rrd_path=args.rrd, executor=executor, progress=bar.update)
             if args.experiment == "failure":
                 which = tuple(lk.FAILURES) if args.which == "both" else (args.which,)
                 return lk.failure_experiment(
                     quadruped_plan(), which, trials=args.trials, seed=args.seed, budget=budget,
-                    rrd_path=args.rrd, executor=executor, progress=bar.update)
+                    settings=gait, rrd_path=args.rrd, executor=executor, progress=bar.update)
             legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
             return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
-                                      rrd_path=args.rrd, narrow=args.narrow,
+                                      gait=gait, rrd_path=args.rrd, narrow=args.narrow,
                                       executor=executor, progress=bar.update)
 
 
@@ -139,12 +151,20 @@ def _spread(values: dict[str, float]) -> str:
     return f"{values['median']:5.2f} [{values['q1']:5.2f}, {values['q3']:5.2f}]"
 
 
+def _mount(result: dict[str, Any]) -> str:
+    boom = result.get("boom")
+    if boom is None:
+        return "free robot"
+    return f"on the boom ({boom['lift_kg']:g} kg lift, radius {boom['radius_m']:g} m)"
+
+
 def format_table(result: dict[str, Any]) -> str:
     kind = result["experiment"]
     if kind == "learn":
         lines = [
             f"reward window T = {result['window_s']:.2f} s, {result['iterations']} SPSA "
-            "iterations per trial (velocities in cm/s)",
+            f"iterations per trial, a = {result['spsa_a']:g}, {_mount(result)} "
+            "(velocities in cm/s)",
             f"all-zero start     {result['zero_start_cm_s']:6.2f}",
             f"paper trot vector  {result['paper_trot_cm_s']:6.2f}",
             f"diagonal trot      {result['diagonal_trot_cm_s']:6.2f}",
@@ -161,7 +181,8 @@ def format_table(result: dict[str, Any]) -> str:
                      f"diagonal trot {result['playback_over_trot']:.2f}")
         return "\n".join(lines)
     if kind == "failure":
-        lines = ["median [IQR] over the trials (cm/s)",
+        lines = [f"median [IQR] over the trials (cm/s), a = {result['spsa_a']:g}, "
+                 f"{_mount(result)}",
                  "failure   trials  learning           before             after(no learning)"
                  "  after(learning)    after(playback)    recovered"]
         for r in result["runs"]:

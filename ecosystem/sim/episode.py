@@ -43,6 +43,7 @@ from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan
 from brains.base import Controller, Sensors
+from ecosystem.sim.boom import Boom, BoomMount
 from ecosystem.sim.build import DEFAULT_POSITION_GAIN, BuiltBody, build_body
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.fitness import (
@@ -80,6 +81,9 @@ class EpisodeSettings:
       ``"flung"``.
     * ``exploding_joint_speed_rad_s``: a joint faster than this ends it as ``"exploding"``
       (servos top out near 6-10 rad/s).
+    * ``boom``: mount the body on a :class:`~ecosystem.sim.boom.Boom` (paper 000's lift and
+      guide, :mod:`ecosystem.sim.boom`) when it is built; the Outcome's terms then add
+      ``boom_travel_m`` (signed distance along the circle) and ``boom_speed_cm_s``.
     """
 
     seconds: float = 30.0
@@ -95,6 +99,7 @@ class EpisodeSettings:
     flung_height_m: float = 2.0
     exploding_joint_speed_rad_s: float = 100.0
     walk: WalkSettings = field(default_factory=WalkSettings)
+    boom: Boom | None = None
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.seconds) and self.seconds >= 0.0):
@@ -217,6 +222,10 @@ class Simulation:
             self.body: BuiltBody = build_body(
                 world, plan, position_gain=self.settings.position_gain
             )
+            self.boom: BoomMount | None = (
+                BoomMount(world, self.body, self.settings.boom)
+                if self.settings.boom is not None else None
+            )
         except BaseException:
             self.close()
             raise
@@ -237,8 +246,11 @@ class Simulation:
         seconds = self.settings.seconds if seconds is None else float(seconds)
         if not (math.isfinite(seconds) and seconds >= 0.0):
             raise SimError(f"episode seconds must be finite and >= 0, got {seconds}")
+        arc_m = self.boom.arc_m() if self.boom is not None else 0.0
         samples, reason, n_done = self._loop(controller, seconds, recorder is not None)
         outcome = self._outcome(samples, reason, n_done, time.perf_counter() - started)
+        if self.boom is not None:
+            outcome = self._with_boom_terms(outcome, self.boom.arc_m() - arc_m)
         if recorder is not None and samples.links is not None:
             recorder.record_episode(
                 self.plan, outcome, link_motions=self._link_motions(samples.links[: samples.count])
@@ -408,6 +420,15 @@ class Simulation:
             wall_s=wall_s,
             joint_names=tuple(j.name for j in self.plan.active_joints),
         )
+
+    @staticmethod
+    def _with_boom_terms(outcome: Outcome, travel_m: float) -> Outcome:
+        """``outcome`` with the boom's encoder terms: travel along the circle (m, signed) and
+        its speed (cm/s, 0 for an invalid episode)."""
+        duration = float(outcome.terms.get("duration_s", 0.0))
+        speed = 100.0 * abs(travel_m) / duration if duration > 0.0 and outcome.ok else 0.0
+        terms = {**outcome.terms, "boom_travel_m": travel_m, "boom_speed_cm_s": speed}
+        return replace(outcome, terms=terms)
 
     def _tilt_series(self, poses: list[tuple[Any, Any]]) -> tuple[np.ndarray, np.ndarray]:
         """(tilt angles (n, 3), base heights (n,)) of the base poses read at control steps."""

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import Executor
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -99,6 +99,14 @@ def gait_trial(
         }
 
 
+def settings_json(settings: GaitSettings) -> dict[str, Any]:
+    """The gait settings a result depends on beyond the defaults' names: SPSA's gains and the
+    boom (None: the robot walks free)."""
+    boom = settings.boom
+    return {"spsa_a": settings.spsa_a, "spsa_c": settings.spsa_c,
+            "boom": asdict(boom) if boom is not None else None}
+
+
 def gait_windows(budget: GaitBudget, *, failure: bool = False) -> int:
     """Reward windows of one learning trial (``failure``: of one failure life)."""
     learning = 2 * budget.iterations + 1 + budget.playback_windows
@@ -155,6 +163,7 @@ def learning_experiment(
     trot = fixed["diagonal_trot_cm_s"]
     return {
         "experiment": "learn",
+        **settings_json(settings),
         "window_s": settings.window_s,
         "iterations": budget.iterations,
         **fixed,
@@ -258,7 +267,7 @@ def failure_experiment(
             "recovered": sum(1 for life in lives if life["after_learning_cm_s"]
                              > life["after_without_learning_cm_s"]),
         })
-    return {"experiment": "failure", "iterations": budget.iterations,
+    return {"experiment": "failure", **settings_json(settings), "iterations": budget.iterations,
             "failure_iterations": budget.failure_iterations, "runs": runs}
 
 
@@ -302,6 +311,7 @@ def legs_experiment(
     )
     return {
         "experiment": "legs",
+        **settings_json(gait),
         "seed": seed,
         "narrow": narrow,
         "iterations": settings.iterations,
@@ -387,5 +397,6 @@ __all__ = [
     "leg_extremes_experiment",
     "legs_experiment",
     "optimize_leg_job",
+    "settings_json",
     "spread",
 ]

@@ -11,10 +11,16 @@ steps, eq. 7), and its reward is ``|p(t+T) - p(t)| / T`` (horizontal distance; c
 that window. The CPG state carries over between windows (only the phase shifts change), so the
 gait changes smoothly, like the robot's.
 
-Falling over: the paper's robot learned on a boom and could not fall; ours can. A window that
-ends with the body upside down scores 0 and the robot is put back on its feet where it lies
-(:meth:`OnlineRobot.set_upright`, the experimenter's hand); results count these ``falls``.
-Without this, learning finds that a robot on its back drives on its actuator disks like wheels.
+Falling over: the paper's robot learned on a boom and could not fall; ours walks free by
+default and can. A window that ends with the body upside down scores 0 and the robot is put back
+on its feet where it lies (:meth:`OnlineRobot.set_upright`, the experimenter's hand); results
+count these ``falls``. Without this, learning finds that a robot on its back drives on its
+actuator disks like wheels.
+
+The boom (:func:`on_boom`, ``tol locokit ... --boom``): the robot is mounted on the paper's boom
+(:class:`ecosystem.sim.boom.Boom`: 665 g lifted at the top of the body, no sideways motion, no
+yaw relative to the arm, roll and pitch limited so that it cannot fall), and the reward is the
+encoder's distance along the circle over the window divided by ``T``.
 
 *Learning velocity* is the mean reward of the learning windows over the last part of learning;
 *playback velocity* is the velocity of the learned parameters (SPSA's ``theta``) run without
@@ -33,6 +39,7 @@ from scipy.spatial.transform import Rotation
 from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.hopf import HopfController, HopfSpec, Setpoint
+from ecosystem.sim.boom import Boom
 from ecosystem.sim.episode import EpisodeSettings, Simulation
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import EpisodeRecorder
@@ -88,7 +95,8 @@ class GaitSettings:
       its robot) moves a phase 10.8 degrees; the typical difference here is about 2.5 times
       larger (``benchmarks/locokit_diagnostics.py``), so the same rule gives ``a = 0.0006``
       (with 0.0015 SPSA walks off even the trot). ``epsilon = 0.05`` caps a step at 18 degrees.
-    * ``episode``: physics settings of the persistent simulation (its ``seconds`` is unused).
+    * ``episode``: physics settings of the persistent simulation (its ``seconds`` is unused);
+      its ``boom`` (:func:`on_boom`) mounts the robot on the paper's boom.
     * ``loop_erp``: Bullet's error-reduction parameter for the knee loop constraints (set with
       ``setPhysicsEngineParameter(erp=...)`` on the robot's world after building; per-constraint
       ``changeConstraint(erp=...)`` has no effect on multibody point-to-point constraints).
@@ -113,9 +121,21 @@ class GaitSettings:
         """Reward window T (s): ``steps_per_reward / omega_hz``."""
         return self.steps_per_reward / self.omega_hz
 
+    @property
+    def boom(self) -> Boom | None:
+        """The boom the robot is mounted on (None: it walks free)."""
+        return self.episode.boom
+
 
 DEFAULT_GAIT_SETTINGS = GaitSettings()
-"""The paper's settings (0.7 Hz, five-step windows, fixed SPSA gains, erp 0.8)."""
+"""The paper's settings (0.7 Hz, five-step windows, fixed SPSA gains, erp 0.8), free robot."""
+
+
+def on_boom(settings: GaitSettings = DEFAULT_GAIT_SETTINGS, boom: Boom | None = None
+            ) -> GaitSettings:
+    """``settings`` with the robot mounted on ``boom`` (default: the paper's, :class:`Boom`)."""
+    return replace(settings, episode=replace(settings.episode,
+                                             boom=boom if boom is not None else Boom()))
 
 
 def gait_brain(plan: BodyPlan, settings: GaitSettings = GaitSettings()) -> HopfSpec:
@@ -148,7 +168,8 @@ class OnlineRobot:
 
     :meth:`window` switches the CPG to new phase shifts (keeping its oscillator states) and runs
     one reward window; the reward is the horizontal distance the body covered in it divided by
-    ``T`` (eq. 7, cm/s), or 0 if the physics broke (``reason`` says why). ``recorder`` (optional)
+    ``T`` (eq. 7, cm/s; on the boom the distance along its circle), or 0 if the physics broke
+    (``reason`` says why). ``recorder`` (optional)
     receives every window's Outcome, e.g. a
     :class:`ecosystem.studies.locokit.recording.LifeRecording`.
     """
@@ -197,14 +218,16 @@ class OnlineRobot:
         self.controller.retune(vector)
         outcome = self.simulation.run(self.controller, self.settings.window_s,
                                       recorder=self.recorder)
-        velocity = float(outcome.terms["speed_cm_s"]) if outcome.ok else 0.0
+        speed = "boom_speed_cm_s" if self.settings.boom is not None else "speed_cm_s"
+        velocity = float(outcome.terms[speed]) if outcome.ok else 0.0
         if not outcome.ok:
             self.broken = outcome.reason
         up = float(Rotation.from_quat(outcome.base_orientations_xyzw[-1]).as_matrix()[2, 2])
         reason = outcome.reason
-        if outcome.ok and up < 0.0:
+        if outcome.ok and up < 0.0:  # on the boom impossible (tilt limits below 90 degrees)
             velocity, reason = 0.0, FALLEN
-            self.set_upright(outcome)
+            if self.settings.boom is None:
+                self.set_upright(outcome)
         self.windows.append(Window(phases=vector, velocity_cm_s=velocity, reason=reason,
                                    uprightness=up))
         return velocity
@@ -302,5 +325,6 @@ __all__ = [
     "Window",
     "gait_brain",
     "learn_online",
+    "on_boom",
     "spsa_for",
 ]
