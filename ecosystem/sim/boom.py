@@ -21,10 +21,11 @@ mount point, ``mount_height_m`` above the base's centre of mass, i.e. on top of 
    robot from falling over; the paper gives no number).
 
 Sideways motion and yaw relative to the arm are what the weld removes. The carriage's links
-need a positive mass in Bullet: each has ``link_mass_kg`` (10 g by default) and a small inertia;
-the weight of the three links the robot carries (lift, roll, pitch) is added to the lift, so the
-robot's net relief is exactly ``lift_kg * g``. The boom's own inertia (its arm and
-counterweights) is left out: the paper does not give their masses.
+need a positive mass in Bullet: each has ``link_mass_kg`` (10 g by default) and the inertia
+:data:`LINK_INERTIA_KG_M2`; the weight of the three links the robot carries (lift, roll,
+pitch) is added to the lift, so the robot's net relief is exactly ``lift_kg * g``. The boom's
+own inertia (its arm and counterweights moving with the robot) is left out: the paper does not
+give their masses.
 """
 
 from __future__ import annotations
@@ -46,8 +47,15 @@ maximum, the lift force."""
 ARM, LIFT, ROLL, PITCH = 0, 1, 2, 3
 """Joint indices of the carriage."""
 
-LINK_INERTIA_KG_M2 = 1e-5
-"""Principal moments of inertia of each carriage link (kg m^2; a 10 g, 5 cm rod is 2e-6)."""
+LINK_INERTIA_KG_M2 = 1e-3
+"""Principal moments of inertia of each carriage link (kg m^2). The roll and pitch links turn
+with the robot (LocoKit quadruped: 0.015 kg m^2 in roll, 0.026 in pitch), so they add about
+14 % and 4 % to its inertia, the part of the boom's momentum this model keeps. Lighter links
+leave Bullet's joint limits unenforced: the limit acts on the carriage link, the robot pushes
+through the weld, and the solver's iterations do not converge for a link 1000 times lighter
+than the robot (with
+1e-5 kg m^2 a robot flipped 180 degrees past a 45-degree limit, with 1e-4 to 68 degrees, with
+1e-3 it stops at 44)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -103,7 +111,7 @@ class BoomMount:
         forward, left = base.apply([1.0, 0.0, 0.0]), base.apply([0.0, 1.0, 0.0])
         forward[2] = left[2] = 0.0
         forward, left = forward / np.linalg.norm(forward), left / np.linalg.norm(left)
-        self.mount_m = np.asarray(com) + [0.0, 0.0, boom.mount_height_m]
+        self.mount_m = np.asarray(com) + np.array([0.0, 0.0, boom.mount_height_m])
         self.pivot_m = self.mount_m + boom.radius_m * left
         self.carriage_id = self._create_carriage(forward, left)
         self._set_motors()
@@ -154,7 +162,7 @@ class BoomMount:
                             localInertiaDiagonal=[LINK_INERTIA_KG_M2] * 3)
         for link in (ROLL, PITCH):
             self.world.call("changeDynamics", carriage, link, jointLowerLimit=-limit,
-                            jointUpperLimit=limit)
+                            jointUpperLimit=limit, jointLimitForce=1000.0)
         return int(carriage)
 
     def _set_motors(self) -> None:
