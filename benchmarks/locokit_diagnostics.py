@@ -1,6 +1,7 @@
 """Why the LocoKit quadruped's learned gaits fell short of the trot: the diagnostic experiments.
 
     python benchmarks/locokit_diagnostics.py [--out benchmarks/results/locokit_diagnostics.json]
+    python benchmarks/locokit_diagnostics.py --boom [--out .../locokit_diagnostics_boom.json]
 
 Three small experiments (seeds fixed, deterministic; about 3 CPU minutes):
 
@@ -17,6 +18,10 @@ Three small experiments (seeds fixed, deterministic; about 3 CPU minutes):
 3. **Can SPSA hold the trot?** 60 iterations of SPSA started at the trot with the paper's
    a = 0.0015 and with a = 0.0006 (the paper's 10.8 degrees per *typical* difference, scaled to
    ours): the learning velocity per fifth of the run and the final playback.
+
+``--boom`` runs 2 and 3 with the robot on paper 000's boom (``ecosystem.sim.boom``), whose
+lift and guide change the velocity-difference scale that the gain a is set against; 1 concerns
+the servo set-up, not the mount, and is skipped.
 """
 
 from __future__ import annotations
@@ -36,6 +41,7 @@ from ecosystem.studies.locokit.robot import (
     GaitSettings,
     OnlineRobot,
     learn_online,
+    on_boom,
     spsa_for,
 )
 
@@ -63,11 +69,12 @@ def hidden_servo_state(iterations: int = 50, seed: int = 0) -> dict[str, Any]:
     }
 
 
-def trot_landscape(pairs: int = 4, seed: int = 3) -> dict[str, Any]:
+def trot_landscape(pairs: int = 4, seed: int = 3,
+                   settings: GaitSettings = GaitSettings()) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     trot = np.asarray(DIAGONAL_TROT)
     rows = []
-    with OnlineRobot(PLAN, initial_phases=DIAGONAL_TROT) as robot:
+    with OnlineRobot(PLAN, settings, initial_phases=DIAGONAL_TROT) as robot:
         robot.window(trot)
         for _ in range(pairs):
             delta = np.radians(9.0) * (rng.integers(0, 2, 8) * 2.0 - 1.0)
@@ -81,8 +88,9 @@ def trot_landscape(pairs: int = 4, seed: int = 3) -> dict[str, Any]:
             "median_repeat_gap_cm_s": float(np.median(repeat_gaps))}
 
 
-def spsa_from_trot(a: float, iterations: int = 60, seed: int = 0) -> dict[str, Any]:
-    settings = replace(GaitSettings(), spsa_a=a)
+def spsa_from_trot(a: float, iterations: int = 60, seed: int = 0,
+                   base: GaitSettings = GaitSettings()) -> dict[str, Any]:
+    settings = replace(base, spsa_a=a)
     with OnlineRobot(PLAN, settings, initial_phases=DIAGONAL_TROT) as robot:
         robot.window(np.asarray(DIAGONAL_TROT))
         learner = spsa_for(robot, np.asarray(DIAGONAL_TROT), np.random.default_rng(seed))
@@ -97,14 +105,24 @@ def spsa_from_trot(a: float, iterations: int = 60, seed: int = 0) -> dict[str, A
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path,
-                        default=Path("benchmarks/results/locokit_diagnostics.json"))
+    parser.add_argument("--out", type=Path, default=None,
+                        help="JSON file (benchmarks/results/locokit_diagnostics[_boom].json)")
+    parser.add_argument("--boom", action="store_true", help="the robot on the paper's boom")
     args = parser.parse_args()
-    results = {
-        "hidden_servo_state": hidden_servo_state(),
-        "trot_landscape": trot_landscape(),
-        "spsa_from_trot": [spsa_from_trot(0.0015), spsa_from_trot(0.0006)],
-    }
+    if args.boom:
+        results: dict[str, Any] = {
+            "boom": True,
+            "trot_landscape": trot_landscape(settings=on_boom()),
+            "spsa_from_trot": [spsa_from_trot(a, base=on_boom()) for a in (0.0015, 0.0006)],
+        }
+    else:
+        results = {
+            "hidden_servo_state": hidden_servo_state(),
+            "trot_landscape": trot_landscape(),
+            "spsa_from_trot": [spsa_from_trot(0.0015), spsa_from_trot(0.0006)],
+        }
+    default = "locokit_diagnostics_boom.json" if args.boom else "locokit_diagnostics.json"
+    args.out = args.out or Path("benchmarks/results") / default
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2))
     print(json.dumps(results, indent=2))
