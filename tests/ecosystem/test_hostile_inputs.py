@@ -103,6 +103,8 @@ NUMBER_OPTIONS: list[tuple[list[str], str, tuple[float, float, bool]]] = [
         for option in options
         for low, high in [(0, 2**63 - 1) if option == "--seed" else (1, 10**6)]
     ],
+    *[(["locokit", experiment], "--spsa-a", (1e-300, 1.7e308, False))
+      for experiment in ("learn", "failure", "legs")],
 ]
 
 

@@ -132,6 +132,19 @@ def test_tol_locokit_learn_json() -> None:
     assert result["paper_trot_cm_s"] >= 0.0
 
 
+@pytest.mark.slow
+def test_tol_locokit_learn_on_the_boom_json() -> None:
+    result = run_json(["locokit", "learn", "--trials", "1", "--iterations", "1",
+                       "--playback-windows", "1", "--boom", "--spsa-a", "0.0015", "--json"])
+    assert result["boom"]["lift_kg"] == 0.665 and result["boom"]["radius_m"] == 1.5
+    assert result["spsa_a"] == 0.0015
+    assert result["diagonal_trot_cm_s"] > 8.0
+    free = run_json(["locokit", "learn", "--trials", "1", "--iterations", "1",
+                     "--playback-windows", "1", "--json"])
+    assert free["boom"] is None and free["spsa_a"] == 0.0006
+    assert free["diagonal_trot_cm_s"] != result["diagonal_trot_cm_s"]
+
+
 def test_tol_locokit_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["locokit", "failure", "--iterations", "0"]) == 2
     assert "argument --iterations: must be an integer in [1, 1,000,000]" in capsys.readouterr().err
