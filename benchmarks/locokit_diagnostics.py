@@ -21,7 +21,11 @@ Three small experiments (seeds fixed, deterministic; about 3 CPU minutes):
 
 ``--boom`` runs 2 and 3 with the robot on paper 000's boom (``ecosystem.sim.boom``), whose
 lift and guide change the velocity-difference scale that the gain a is set against; 1 concerns
-the servo set-up, not the mount, and is skipped.
+the servo set-up, not the mount, and is skipped. It adds
+
+4. **Does learning keep what it found?** One learning trial from all zeros on the boom (seed 3,
+   100 iterations, a = 0.0006): the mean reward per tenth of learning, then the final theta
+   played back on the robot that learned it and on a fresh robot.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ import numpy as np
 
 from bodies.locokit import quadruped_plan
 from ecosystem.studies.locokit.robot import (
+    DEFAULT_GAIT_SETTINGS,
     DIAGONAL_TROT,
     ZERO_GAIT,
     GaitSettings,
@@ -70,7 +75,7 @@ def hidden_servo_state(iterations: int = 50, seed: int = 0) -> dict[str, Any]:
 
 
 def trot_landscape(pairs: int = 4, seed: int = 3,
-                   settings: GaitSettings = GaitSettings()) -> dict[str, Any]:
+                   settings: GaitSettings = DEFAULT_GAIT_SETTINGS) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     trot = np.asarray(DIAGONAL_TROT)
     rows = []
@@ -89,7 +94,7 @@ def trot_landscape(pairs: int = 4, seed: int = 3,
 
 
 def spsa_from_trot(a: float, iterations: int = 60, seed: int = 0,
-                   base: GaitSettings = GaitSettings()) -> dict[str, Any]:
+                   base: GaitSettings = DEFAULT_GAIT_SETTINGS) -> dict[str, Any]:
     settings = replace(base, spsa_a=a)
     with OnlineRobot(PLAN, settings, initial_phases=DIAGONAL_TROT) as robot:
         robot.window(np.asarray(DIAGONAL_TROT))
@@ -103,6 +108,23 @@ def spsa_from_trot(a: float, iterations: int = 60, seed: int = 0,
             "playback_cm_s": playback, "falls": robot.falls}
 
 
+def learned_gait_replay(seed: int = 3, iterations: int = 100,
+                        settings: GaitSettings = DEFAULT_GAIT_SETTINGS) -> dict[str, Any]:
+    with OnlineRobot(PLAN, settings) as robot:
+        learner = spsa_for(robot, np.asarray(ZERO_GAIT), np.random.default_rng(seed))
+        trace = learn_online(robot, learner, iterations)
+        theta = trace.final_theta
+        robot.window(theta)
+        same = robot.velocity(theta, 6)
+    with OnlineRobot(PLAN, settings, initial_phases=tuple(theta)) as fresh:
+        fresh.window(theta)
+        new = fresh.velocity(theta, 6)
+    rewards = np.asarray(trace.rewards_cm_s)
+    return {"seed": seed, "a": settings.spsa_a, "theta_rad": theta.round(3).tolist(),
+            "learning_by_tenth_cm_s": rewards.reshape(10, -1).mean(axis=1).round(2).tolist(),
+            "learning_robot_playback_cm_s": same, "fresh_robot_playback_cm_s": new}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=None,
@@ -114,6 +136,7 @@ def main() -> None:
             "boom": True,
             "trot_landscape": trot_landscape(settings=on_boom()),
             "spsa_from_trot": [spsa_from_trot(a, base=on_boom()) for a in (0.0015, 0.0006)],
+            "learned_gait_replay": learned_gait_replay(settings=on_boom()),
         }
     else:
         results = {
