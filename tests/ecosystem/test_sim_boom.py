@@ -20,7 +20,7 @@ from genome.errors import TolError
 PLAN = quadruped_plan()
 
 TURNING_GAIT = (0.31, -2.97, 1.59, 0.24, -1.07, 1.81, -1.24, -0.29)
-"""Phase shifts (rad) with which the free quadruped turns by about 36 degrees in 5 s."""
+"""Phase shifts (rad) with which the free quadruped turns by about 35 degrees in 5 s."""
 
 
 def ground_normal_force_n(simulation: Simulation, steps: int = 240) -> float:
