@@ -119,8 +119,7 @@ class BoomMount:
 
     def arc_m(self) -> float:
         """Distance of the mount point along the circle since mounting (m; the encoder)."""
-        angle = float(self.world.call("getJointState", self.carriage_id, ARM)[0])
-        return self.boom.radius_m * angle
+        return self.boom.radius_m * self.arm_yaw_rad()
 
     def mount_point_m(self) -> np.ndarray:
         """World position of the mount point now (m)."""

@@ -362,14 +362,11 @@ class Simulation:
         return samples, reason, i
 
     def _fall_seen(self, poses: list[tuple[Any, Any]], checked: int) -> bool:
-        """Whether the control poses after the first ``checked`` show a fall; one seen there is
-        confirmed on all of them, as the episode's fitness will compute it."""
-        start_height = float(poses[0][0][2])
+        """Whether the control poses after the first ``checked`` show a fall (each pose's tilt
+        is its own, so a fall among them is a fall of the whole series)."""
         tilts, heights = self._tilt_series(poses[checked:])
-        if not (len(heights) and has_fallen(tilts, heights, start_height, self.settings.walk)):
-            return False
-        tilts, heights = self._tilt_series(poses)
-        return has_fallen(tilts, heights, float(heights[0]), self.settings.walk)
+        start_height = float(poses[0][0][2])
+        return bool(len(heights)) and has_fallen(tilts, heights, start_height, self.settings.walk)
 
     def _invalid(self, travel_m: float, height_m: float, fastest_rad_s: float, finite: bool) -> str:
         s = self.settings

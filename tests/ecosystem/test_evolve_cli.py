@@ -7,7 +7,6 @@ import contextlib
 import json
 import os
 import signal
-import sqlite3
 import subprocess
 import sys
 import time
@@ -18,9 +17,8 @@ import pytest
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.store import RunStore
+from tests.ecosystem.killed_commands import ROOT, kill_when, stored_rows
 from tests.ecosystem.tiny_evolve import Scalar, tiny_evolve_toml, write_tiny_evolve
-
-ROOT = Path(__file__).resolve().parents[2]
 
 TINY_SETTINGS: dict[str, Scalar] = {
     "experiment.seed": 5, "experiment.inheritance": "lamarckian", "execution.workers": 2,
@@ -67,36 +65,14 @@ def test_run_directory_holds_config_database_and_recording(reference_run: Path) 
     assert all(len(i[8]) == 2 for i in individuals if i[9] == "ok")  # a curve of 2 evaluations
 
 
-def _stored_count(db: Path) -> int:
-    if not db.exists():
-        return 0
-    try:
-        connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=1.0)
-        try:
-            return int(connection.execute("SELECT COUNT(*) FROM individuals").fetchone()[0])
-        finally:
-            connection.close()
-    except sqlite3.OperationalError:
-        return 0
-
-
 def test_sigkill_mid_generation_then_resume_equals_uninterrupted(
     reference_run: Path, tiny_config: Path, tmp_path: Path
 ) -> None:
     run_dir = tmp_path / "killed"
-    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(tiny_config),
-               "--run", str(run_dir)]
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    try:
-        while _stored_count(run_dir / "run.sqlite") < 3 and time.monotonic() < deadline:
-            assert process.poll() is None, "the run ended before it could be killed"
-            time.sleep(0.01)
-    finally:
-        os.killpg(process.pid, signal.SIGKILL)  # the run and its worker processes
-        process.wait()
-    killed = _stored_count(run_dir / "run.sqlite")
+    database = run_dir / "run.sqlite"
+    kill_when(["evolve", str(tiny_config), "--run", str(run_dir)],
+              lambda: stored_rows(database, "individuals") >= 3)
+    killed = stored_rows(database, "individuals")
     assert 3 <= killed < 6, killed  # killed inside generation 1 (ids 3, 4) or 2 (ids 5, 6)
     assert main(["evolve", "--run", str(run_dir), "--resume"]) == 0
     assert essence(run_dir) == essence(reference_run)
@@ -125,18 +101,6 @@ infancy_checkpoint_every = 3
 """
 
 
-def _checkpoint_count(db: Path) -> int:
-    try:
-        connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=1.0)
-        try:
-            return int(connection.execute(
-                "SELECT COUNT(*) FROM infancy_checkpoints").fetchone()[0])
-        finally:
-            connection.close()
-    except sqlite3.OperationalError:
-        return 0
-
-
 def test_sigkill_mid_infancy_resumes_mid_infancy_and_equals_uninterrupted(
     tmp_path: Path,
 ) -> None:
@@ -146,18 +110,9 @@ def test_sigkill_mid_infancy_resumes_mid_infancy_and_equals_uninterrupted(
     assert main(["evolve", str(config), "--run", str(reference),
                  "--set", "execution.infancy_checkpoint_every=0"]) == 0
     run_dir = tmp_path / "killed"
-    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(config),
-               "--run", str(run_dir)]
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    try:
-        while _checkpoint_count(run_dir / "run.sqlite") < 1 and time.monotonic() < deadline:
-            assert process.poll() is None, "the run ended before it could be killed"
-            time.sleep(0.005)
-    finally:
-        os.killpg(process.pid, signal.SIGKILL)  # the run and its worker processes
-        process.wait()
+    kill_when(["evolve", str(config), "--run", str(run_dir)],
+              lambda: stored_rows(run_dir / "run.sqlite", "infancy_checkpoints") >= 1,
+              poll_s=0.005)
     with RunStore.open(run_dir) as store:
         checkpoints = store.checkpoints()
         unfinished = [c for c in checkpoints if c not in store.stored_ids()]

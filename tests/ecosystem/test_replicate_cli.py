@@ -5,12 +5,8 @@ statistics across runs (of different lengths too), arena sweeps, refusals."""
 from __future__ import annotations
 
 import json
-import os
-import signal
-import sqlite3
 import subprocess
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +14,8 @@ import pytest
 
 from ecosystem.cli.main import main
 from ecosystem.experiment.store import RunStore
+from tests.ecosystem.killed_commands import kill_when, stored_rows
 from tests.ecosystem.tiny_evolve import Scalar, tiny_evolve_toml, write_tiny_evolve
-
-ROOT = Path(__file__).resolve().parents[2]
 
 TINY_SETTINGS: dict[str, Scalar] = {"recording.rrd": False}
 GRID = ["--seeds", "1-2", "--grid", "experiment.inheritance=lamarckian,baldwinian"]
@@ -76,35 +71,15 @@ def test_started_again_a_finished_sweep_runs_nothing(
 
 
 def _stored(out: Path) -> int:
-    total = 0
-    for database in out.rglob("run.sqlite"):
-        try:
-            connection = sqlite3.connect(f"file:{database}?mode=ro", uri=True, timeout=1.0)
-            try:
-                total += int(connection.execute("SELECT COUNT(*) FROM individuals").fetchone()[0])
-            finally:
-                connection.close()
-        except sqlite3.OperationalError:
-            pass
-    return total
+    return sum(stored_rows(database, "individuals") for database in out.rglob("run.sqlite"))
 
 
 def test_a_killed_sweep_continues_to_the_same_runs(
     sweep: Path, tiny_config: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "ecosystem.cli.main", "replicate", str(tiny_config), *GRID,
-               "--out", str(out), "--workers", "2"]
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    try:
-        while _stored(out) < 5 and time.monotonic() < deadline:
-            assert process.poll() is None, "the sweep ended before it could be killed"
-            time.sleep(0.01)
-    finally:
-        os.killpg(process.pid, signal.SIGKILL)  # the sweep and its worker processes
-        process.wait()
+    kill_when(["replicate", str(tiny_config), *GRID, "--out", str(out), "--workers", "2"],
+              lambda: _stored(out) >= 5)
     killed = _stored(out)
     assert 5 <= killed < 4 * 6, killed
     # the runs so far have different lengths: the report counts each where it has values

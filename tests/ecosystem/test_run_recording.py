@@ -4,13 +4,10 @@ replays of a generation in one file, MP4 videos of an episode."""
 
 from __future__ import annotations
 
-import os
 import shutil
 import signal
 import socket
-import sqlite3
 import subprocess
-import sys
 import time
 from collections import Counter
 from pathlib import Path
@@ -29,10 +26,9 @@ from ecosystem.runs.run_recording import (
     RecordingState,
     settled_state,
 )
+from tests.ecosystem.killed_commands import kill_when, stored_rows
 from tests.ecosystem.rrd_reading import rows_per_entity, view_origins
 from tests.ecosystem.tiny_evolve import Scalar, write_tiny_evolve
-
-ROOT = Path(__file__).resolve().parents[2]
 
 TINY_SETTINGS: dict[str, Scalar] = {"experiment.seed": 5, "execution.workers": 1}
 """Six individuals in generations 0, 1, 2; episodes of 0.4 s (13 samples at 30 Hz)."""
@@ -61,19 +57,6 @@ def finished_run(tiny_config: Path, tmp_path_factory: pytest.TempPathFactory) ->
     return run_dir
 
 
-def _generations_stored(db: Path) -> int:
-    if not db.exists():
-        return 0
-    try:
-        connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=1.0)
-        try:
-            return int(connection.execute("SELECT COUNT(*) FROM generations").fetchone()[0])
-        finally:
-            connection.close()
-    except sqlite3.OperationalError:
-        return 0
-
-
 def assert_whole_run_recording(path: Path) -> None:
     """Every generation once, every individual's episode once (13 samples), a layout."""
     assert_verifies(path)
@@ -100,18 +83,9 @@ def test_killed_run_keeps_a_valid_recording_and_resume_appends_once(
     tiny_config: Path, tmp_path: Path
 ) -> None:
     run_dir = tmp_path / "killed"
-    command = [sys.executable, "-m", "ecosystem.cli.main", "evolve", str(tiny_config),
-               "--run", str(run_dir)]
-    process = subprocess.Popen(command, cwd=ROOT, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 120
-    try:  # killed as soon as generation 1 is stored: while it is being recorded, or just after
-        while _generations_stored(run_dir / "run.sqlite") < 2 and time.monotonic() < deadline:
-            assert process.poll() is None, "the run ended before it could be killed"
-            time.sleep(0.01)
-    finally:
-        os.killpg(process.pid, signal.SIGKILL)
-        process.wait()
+    # killed as soon as generation 1 is stored: while it is being recorded, or just after
+    kill_when(["evolve", str(tiny_config), "--run", str(run_dir)],
+              lambda: stored_rows(run_dir / "run.sqlite", "generations") >= 2)
     assert (run_dir / "run.rrd").exists()  # generation 0 was recorded before generation 1 began
     assert_verifies(run_dir / "run.rrd")
     assert 1 <= rows_per_entity(run_dir / "run.rrd")["/population/best"] <= 2
