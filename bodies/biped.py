@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bodies.errors import BodyError
-from bodies.inertia import shapes_inertia
+from bodies.inertia import link_of_shapes
 from bodies.plan import IDENTITY_QUAT, BodyPlan, Joint, Link, PlacedModule, Shape, Vec3
 
 NAME = "biped"
@@ -118,16 +118,16 @@ def biped_plan(design: BipedDesign = DEFAULT_DESIGN) -> BodyPlan:
     if min(design.thigh_m, design.shank_m, design.ankle_height_m) <= 0.0:
         raise BodyError("biped: thigh, shank and ankle height must be > 0")
     hip_z = design.hip_height_m
-    links: list[Link] = [_link(0, "pelvis", _pelvis_shapes(design, hip_z))]
+    links: list[Link] = [link_of_shapes(0, "pelvis", _pelvis_shapes(design, hip_z))]
     joints: list[Joint] = []
     for side in SIDES:
         y = design.hip_half_spacing_m * (1.0 if side == "L" else -1.0)
         for name, shapes, anchor in _leg_parts(design, y):
             parent = 0 if name == "hip_yaw" else len(links) - 1
             joints.append(_leg_joint(side, name, len(joints), parent, len(links), anchor))
-            links.append(_link(len(links), f"{side}.{_LINK_OF[name]}", shapes))
+            links.append(link_of_shapes(len(links), f"{side}.{_LINK_OF[name]}", shapes))
     torso_anchor: Vec3 = (0.0, 0.0, hip_z + PELVIS_CLEARANCE_M + design.pelvis_size_m[2])
-    links.append(_link(len(links), "torso", _torso_shapes(design, torso_anchor[2])))
+    links.append(link_of_shapes(len(links), "torso", _torso_shapes(design, torso_anchor[2])))
     joints.append(Joint(
         index=len(joints), name="torso_yaw", kind="revolute", parent_link=0,
         child_link=len(links) - 1, position_m=torso_anchor, axis=(0.0, 0.0, 1.0),
@@ -210,13 +210,6 @@ def _box(size: Vec3, position: Vec3, mass_kg: float, rgba: tuple[float, ...]) ->
                  rgba=rgba)  # type: ignore[arg-type]
 
 
-def _link(index: int, name: str, shapes: list[Shape]) -> Link:
-    inertia = shapes_inertia(shapes)
-    return Link(index=index, name=name, shapes=tuple(shapes), mass_kg=inertia.mass_kg,
-                com_m=inertia.com_m, inertia_diag_kg_m2=inertia.moments_kg_m2,
-                inertia_orientation_xyzw=inertia.axes_xyzw)
-
-
 def _modules(links: list[Link]) -> tuple[PlacedModule, ...]:
     """One module per link (the plan is not grown from modules; these are for reports)."""
     return tuple(
@@ -235,11 +228,6 @@ def centre_of_mass_m(plan: BodyPlan) -> np.ndarray:
     return np.asarray((masses[:, None] * coms).sum(axis=0) / masses.sum())
 
 
-def com_above_hip_m(design: BipedDesign = DEFAULT_DESIGN) -> float:
-    """How far the centre of mass lies above the hips standing straight (m)."""
-    return float(centre_of_mass_m(biped_plan(design))[2] - design.hip_height_m)
-
-
 __all__ = [
     "DEFAULT_DESIGN",
     "FAMILY",
@@ -250,5 +238,4 @@ __all__ = [
     "BipedDesign",
     "biped_plan",
     "centre_of_mass_m",
-    "com_above_hip_m",
 ]

@@ -55,7 +55,9 @@ def rotation(axis: np.ndarray, angle_rad: float) -> np.ndarray:
 def leg_ik(leg: LegGeometry, ankle_from_hip_m: np.ndarray, yaw_rad: float = 0.0) -> np.ndarray:
     """The six leg angles (rad; hip yaw, roll, pitch, knee, ankle pitch, roll) that put the ankle
     at ``ankle_from_hip_m`` (pelvis frame) with the sole flat and turned by ``yaw_rad``."""
-    d = rotation(np.array([0.0, 0.0, 1.0]), -yaw_rad) @ np.asarray(ankle_from_hip_m, dtype=float)
+    d = np.asarray(ankle_from_hip_m, dtype=float)
+    if yaw_rad:
+        d = rotation(np.array([0.0, 0.0, 1.0]), -yaw_rad) @ d
     length = float(np.linalg.norm(d))
     if length > leg.reach_m:
         d = d * (leg.reach_m / length)

@@ -25,8 +25,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from bodies.inertia import shapes_inertia
-from bodies.plan import IDENTITY_QUAT, BodyPlan, Joint, Link, PlacedModule, Shape, Vec3
+from bodies.inertia import link_of_shapes
+from bodies.plan import IDENTITY_QUAT, BodyPlan, Joint, PlacedModule, Shape, Vec3
 
 HEXAPOD_LEGS: tuple[str, ...] = ("FL", "FR", "CL", "CR", "RL", "RR")
 """Legs in active-joint order (two joints each: swing, then lift)."""
@@ -59,7 +59,7 @@ def hexapod_plan(design: HexapodDesign = HexapodDesign()) -> BodyPlan:
     """The hexapod of the module doc: link 0 the core, then per leg its hip and its leg."""
     core = Shape(kind="box", size_m=design.core_size_m, position_m=(0.0, 0.0, 0.0),
                  mass_kg=design.core_mass_kg, module_index=0, rgba=(0.25, 0.3, 0.35, 1.0))
-    links = [_link(0, "core", [core])]
+    links = [link_of_shapes(0, "core", [core])]
     joints: list[Joint] = []
     modules = [_module(0, "core", None, (0.0, 0.0, 0.0), design.core_mass_kg)]
     for leg in HEXAPOD_LEGS:
@@ -72,8 +72,9 @@ def hexapod_plan(design: HexapodDesign = HexapodDesign()) -> BodyPlan:
                                (f"{leg}.leg", lift_at, design.femur_mass_kg
                                 + design.tibia_mass_kg + design.foot_mass_kg)):
             modules.append(_module(len(modules), name, 0, at, mass))
-        links.append(_link(hip_link, f"{leg}.hip", [_hip_shape(design, x, side, hip_link)]))
-        links.append(_link(leg_link, f"{leg}.leg", _leg_shapes(design, x, side, leg_link)))
+        hip_shapes = [_hip_shape(design, x, side, hip_link)]
+        links.append(link_of_shapes(hip_link, f"{leg}.hip", hip_shapes))
+        links.append(link_of_shapes(leg_link, f"{leg}.leg", _leg_shapes(design, x, side, leg_link)))
         joints.append(_joint(design, len(joints), f"{leg}.swing", 0, hip_link, hip_at,
                              (0.0, 0.0, -side), (-design.swing_limit_rad, design.swing_limit_rad)))
         joints.append(_joint(design, len(joints), f"{leg}.lift", hip_link, leg_link, lift_at,
@@ -117,13 +118,6 @@ def _module(index: int, module_type: str, parent: int | None, at: Vec3, mass: fl
     return PlacedModule(index=index, family="hexapod", module_type=module_type, parent=parent,
                         parent_slot=None if parent is None else 0, rotation=0, position_m=at,
                         orientation_xyzw=IDENTITY_QUAT, mass_kg=mass, gene_id=index)
-
-
-def _link(index: int, name: str, shapes: list[Shape]) -> Link:
-    inertia = shapes_inertia(shapes)
-    return Link(index=index, name=name, shapes=tuple(shapes), mass_kg=inertia.mass_kg,
-                com_m=inertia.com_m, inertia_diag_kg_m2=inertia.moments_kg_m2,
-                inertia_orientation_xyzw=inertia.axes_xyzw)
 
 
 __all__ = ["HEXAPOD_LEGS", "HexapodDesign", "hexapod_plan"]

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bodies.geometry import matrices_to_quats
-from bodies.plan import Quat, Shape, ShapeKind, Vec3, quat_to_matrix
+from bodies.plan import Link, Quat, Shape, ShapeKind, Vec3, quat_to_matrix
 
 
 def box_inertia(size_m: np.ndarray, mass_kg: float) -> np.ndarray:
@@ -138,6 +138,14 @@ def shapes_inertia(shapes: Sequence[Shape]) -> LinkInertia:
     )
 
 
+def link_of_shapes(index: int, name: str, shapes: Sequence[Shape]) -> Link:
+    """A rigid link made of ``shapes``, with their mass, centre of mass and inertia."""
+    inertia = shapes_inertia(shapes)
+    return Link(index=index, name=name, shapes=tuple(shapes), mass_kg=inertia.mass_kg,
+                com_m=inertia.com_m, inertia_diag_kg_m2=inertia.moments_kg_m2,
+                inertia_orientation_xyzw=inertia.axes_xyzw)
+
+
 __all__ = [
     "LinkInertia",
     "LinkMasses",
@@ -145,6 +153,7 @@ __all__ = [
     "box_inertia",
     "cylinder_inertia",
     "link_masses",
+    "link_of_shapes",
     "principal_inertias",
     "shapes_inertia",
     "solid_moments",

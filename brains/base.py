@@ -30,6 +30,7 @@ Brains never import pybullet or rerun.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -192,6 +193,11 @@ class Brain(BrainSpec, GenomeRules, Protocol):
 
 class BrainError(TolError):
     """A brain was asked for something it cannot do (unknown name, wrong parameter length...)."""
+
+
+def wrap_angle(angle_rad: np.ndarray) -> np.ndarray:
+    """Angles (rad) wrapped into [-pi, pi)."""
+    return np.remainder(angle_rad + math.pi, 2.0 * math.pi) - math.pi
 
 
 def check_parameters(spec: BrainSpec, parameters: np.ndarray) -> np.ndarray:

@@ -70,7 +70,7 @@ from typing import Literal
 
 import numpy as np
 
-from brains.base import BrainError, Sensors, check_parameters
+from brains.base import BrainError, Sensors, check_parameters, wrap_angle
 from brains.direct import DirectBrain
 from brains.topology import BrainTopology, ParameterLayout
 
@@ -237,7 +237,7 @@ class HopfController:
 
     def phases(self) -> np.ndarray:
         """Current phase of every oscillator (clock first), wrapped to [-pi, pi)."""
-        return np.remainder(self.theta + math.pi, 2.0 * math.pi) - math.pi
+        return wrap_angle(self.theta)
 
     def _phase_rate(self, theta: np.ndarray, pull: np.ndarray) -> np.ndarray:
         # sum_j w r_j sin(theta_j - theta_k - phi_kj) = Im(e^{-i theta_k} sum_j P_kj e^{i theta_j})
@@ -266,7 +266,7 @@ class HopfController:
         ``dpsi/dt = -w sin(psi)``, solved by ``tan(psi/2) <- tan(psi/2) * exp(-w dt)``.
         """
         theta = self.theta
-        lag = np.remainder(theta[1:] - theta[0] - self._shifts + math.pi, 2.0 * math.pi) - math.pi
+        lag = wrap_angle(theta[1:] - theta[0] - self._shifts)
         new_lag = 2.0 * np.arctan(np.tan(0.5 * lag) * self._lock_decay)
         advanced = theta + self._omega * dt_s
         advanced[1:] += new_lag - lag
@@ -306,7 +306,7 @@ class HopfController:
         if not self._circular:
             return targets
         angles = np.asarray(sensors.joint_angles_rad, dtype=float)
-        error = np.remainder(targets - angles + math.pi, 2.0 * math.pi) - math.pi
+        error = wrap_angle(targets - angles)
         return angles + error
 
 

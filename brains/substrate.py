@@ -36,7 +36,7 @@ from functools import cached_property
 
 import numpy as np
 
-from brains.base import BrainError, Sensors, check_parameters
+from brains.base import BrainError, Sensors, check_parameters, wrap_angle
 from brains.direct import DirectBrain
 from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
@@ -159,7 +159,7 @@ class SubstrateController:
     def _normalized(self, angles: np.ndarray) -> np.ndarray:
         """Sensed angles as fractions of the joint range (inverse of the target map), [-1, 1]."""
         if self._continuous is not None:
-            wrapped = np.remainder(angles + math.pi, 2.0 * math.pi) - math.pi
+            wrapped = wrap_angle(angles)
             angles = np.where(self._continuous, wrapped, angles)
         u = np.maximum(angles, 0.0) * self._inv_above + np.minimum(angles, 0.0) * self._inv_below
         return np.minimum(np.maximum(u, -1.0), 1.0)

@@ -250,7 +250,7 @@ class RunStore:
             )
         connection.close()  # checkpoints and removes the WAL: the file is complete
         staging.replace(directory / DB_NAME)  # atomic: the run exists whole or not at all
-        _fsync_directory(directory)  # the rename itself survives a power cut, not only a kill
+        fsync_path(directory)  # the rename itself survives a power cut, not only a kill
         store = cls(directory, _connect(directory / DB_NAME, create=False), lock)
         store.write_config_copy()
         return store
@@ -576,8 +576,10 @@ def _uri(path: Path, mode: str) -> str:
     return f"{path.resolve().as_uri()}?mode={mode}"
 
 
-def _fsync_directory(directory: Path) -> None:
-    descriptor = os.open(directory, os.O_RDONLY)
+def fsync_path(path: Path) -> None:
+    """Flush a file's or a directory's entries to the disk (a rename or a write then survives a
+    power cut, not only a kill)."""
+    descriptor = os.open(path, os.O_RDONLY)
     try:
         os.fsync(descriptor)
     finally:
@@ -649,6 +651,7 @@ __all__ = [
     "check_new_run_directory",
     "check_run_database",
     "check_whole_run",
+    "fsync_path",
     "left_as_found",
     "open_run",
 ]

@@ -244,7 +244,7 @@ def replay_individuals(
     with _refused_leaves_nothing(path, store), RerunRecorder(
         path, recording_id=f"{store.directory.name}-{name}", episode_layout=False
     ) as rec:
-        _log_view_coordinates(rec)
+        log_view_coordinates(rec)
         for row, replay in zip(rows, replayed_all(rows, config, executor), strict=True):
             joints = log_individual(rec, row, config, replay)
             if joints is None:
@@ -255,7 +255,7 @@ def replay_individuals(
     return {"rrd": str(path), "ids": [row.id for row in rows], "not_replayable": missing}
 
 
-def _log_view_coordinates(recorder: RerunRecorder) -> None:
+def log_view_coordinates(recorder: RerunRecorder) -> None:
     import rerun as rr
 
     recorder.stream.log("individuals", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -282,6 +282,7 @@ __all__ = [
     "individual_prefix",
     "individual_title",
     "log_individual",
+    "log_view_coordinates",
     "replay_individual",
     "replay_individuals",
     "replay_outcome",

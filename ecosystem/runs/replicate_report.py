@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ecosystem.runs.replicate_statistics import aggregate_curves, compare, spread
-from ecosystem.runs.sweep_plan import MANIFEST_NAME, short_key_names
+from ecosystem.runs.sweep_plan import MANIFEST_NAME, short_key_names, toml_text
 from genome.errors import TolError
 
 AXES = ("evaluation", "generation", "birth")
@@ -189,15 +189,9 @@ def grouped(series: Sequence[RunSeries]) -> list[tuple[str, list[RunSeries]]]:
     names = short_key_names(varying)
     groups: dict[str, list[RunSeries]] = {}
     for s in series:
-        name = ",".join(f"{names[k]}={_text(s.identity.get(k))}" for k in varying)
+        name = ",".join(f"{names[k]}={toml_text(s.identity.get(k))}" for k in varying)
         groups.setdefault(name or str(s.identity.get("experiment.name", "runs")), []).append(s)
     return list(groups.items())
-
-
-def _text(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return str(value)
 
 
 # ----------------------------------------------------------------------------- the report

@@ -16,6 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from ecosystem.experiment.store import fsync_path
 from genome.errors import TolError
 
 MERGE_TIMEOUT_S = 3600.0
@@ -48,7 +49,7 @@ def merge_files(inputs: list[Path], output: Path) -> None:
         output.unlink(missing_ok=True)
         last = (result.stderr.strip().splitlines() or ["no output"])[-1]
         raise RecordingFileError(f"{output}: rerun rrd merge failed: {last}")
-    fsync_file(output)
+    fsync_path(output)
 
 
 def next_path(recording: Path) -> Path:
@@ -77,26 +78,8 @@ def verify(path: Path) -> str | None:
     return (result.stderr.strip().splitlines() or ["verification failed"])[-1]
 
 
-def fsync_file(path: Path) -> None:
-    descriptor = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(descriptor)
-    finally:
-        os.close(descriptor)
-
-
-def fsync_directory(directory: Path) -> None:
-    descriptor = os.open(directory, os.O_RDONLY)
-    try:
-        os.fsync(descriptor)
-    finally:
-        os.close(descriptor)
-
-
 __all__ = [
     "RecordingFileError",
-    "fsync_directory",
-    "fsync_file",
     "merge_files",
     "next_path",
     "remove_leftovers",

@@ -46,12 +46,19 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ecosystem.experiment.config import EvolveConfig, config_to_toml
-from ecosystem.experiment.store import RRD_NAME, GenerationRow, IndividualRow, RunStore
+from ecosystem.experiment.store import (
+    RRD_NAME,
+    GenerationRow,
+    IndividualRow,
+    RunStore,
+    fsync_path,
+)
 from ecosystem.runs import rrd_files
 from ecosystem.runs.replay import (
     individual_prefix,
     individual_title,
     log_individual,
+    log_view_coordinates,
     replayed_all,
 )
 
@@ -106,7 +113,7 @@ def settled_state(store: RunStore, path: Path, recording_id: str = "") -> Record
     if pending.generations > state.generations:
         if following.exists():  # whole: the pending state is written after it
             following.replace(path)
-            rrd_files.fsync_directory(path.parent)
+            fsync_path(path.parent)
         state = pending
         store.set_meta(STATE_KEY, state.to_json())
     rrd_files.remove_leftovers(path)
@@ -184,7 +191,7 @@ class RunRecording:
         with RerunRecorder(segment, recording_id=self.recording_id, live_url=self.live_url,
                            episode_layout=False) as recorder:
             if self.state.generations == 0:
-                _log_view_coordinates(recorder)
+                log_view_coordinates(recorder)
             _log_statistics(recorder, generation)
             _log_fitness_points(recorder, born)
             _log_lineage(recorder, rows)
@@ -212,19 +219,13 @@ class RunRecording:
             rrd_files.merge_files([self.path, segment], following)
             segment.unlink()
         else:
-            rrd_files.fsync_file(segment)
+            fsync_path(segment)
             segment.replace(following)
         self.store.set_meta(PENDING_KEY, state.to_json())
         following.replace(self.path)
-        rrd_files.fsync_directory(self.path.parent)
+        fsync_path(self.path.parent)
         self.store.set_meta(STATE_KEY, state.to_json())
         self.state = state
-
-
-def _log_view_coordinates(recorder: RerunRecorder) -> None:
-    import rerun as rr
-
-    recorder.stream.log("individuals", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
 
 def _log_statistics(recorder: RerunRecorder, generation: GenerationRow) -> None:

@@ -71,7 +71,7 @@ class SweepPlan:
         groups = []
         for values in itertools.product(*(axis.values for axis in self.grid)):
             keys = {axis.key: value for axis, value in zip(self.grid, values, strict=True)}
-            name = ",".join(f"{names[k]}={_text(v)}" for k, v in keys.items())
+            name = ",".join(f"{names[k]}={toml_text(v)}" for k, v in keys.items())
             groups.append((name, keys))
         return groups
 
@@ -234,7 +234,8 @@ def short_key_names(keys: Sequence[str]) -> dict[str, str]:
             for key, short in zip(keys, last, strict=True)}
 
 
-def _text(value: Any) -> str:
+def toml_text(value: Any) -> str:
+    """A setting's value as written in a name: TOML's ``true``/``false`` for booleans."""
     if isinstance(value, bool):
         return "true" if value else "false"
     return str(value)
@@ -254,4 +255,5 @@ __all__ = [
     "parse_grid_axis",
     "parse_seeds",
     "short_key_names",
+    "toml_text",
 ]
