@@ -107,12 +107,13 @@ class SpsaLearner(VectorLearner):
     def _propose(self) -> list[np.ndarray]:
         _, c_k = self.gains(self._iteration)
         delta = self._rng.integers(0, 2, size=self._theta.size) * 2.0 - 1.0
-        if self.options.wrap:
-            return [np.remainder(self._theta + c_k * delta, 1.0),
-                    np.remainder(self._theta - c_k * delta, 1.0)]
-        plus = np.clip(self._theta + c_k * delta, 0.0, 1.0)
-        minus = np.clip(self._theta - c_k * delta, 0.0, 1.0)
-        return [plus, minus]
+        step = c_k * delta
+        return [self._into_box(self._theta + step), self._into_box(self._theta - step)]
+
+    def _into_box(self, unit: np.ndarray) -> np.ndarray:
+        """A point of unit-box coordinates put back into the box: wrapped around (``wrap``), or
+        clipped to its faces."""
+        return np.remainder(unit, 1.0) if self.options.wrap else np.clip(unit, 0.0, 1.0)
 
     def _update(self, batch: list[np.ndarray], fitness: np.ndarray) -> None:
         a_k, _ = self.gains(self._iteration)
@@ -125,7 +126,5 @@ class SpsaLearner(VectorLearner):
         gradient[moved] = (fitness[0] - fitness[1]) / spread[moved]
         step = a_k * gradient
         step = np.sign(step) * np.minimum(np.abs(step), self.options.epsilon)
-        moved_theta = self._theta + step
-        self._theta = (np.remainder(moved_theta, 1.0) if self.options.wrap
-                       else np.clip(moved_theta, 0.0, 1.0))
+        self._theta = self._into_box(self._theta + step)
         self._iteration += 1
