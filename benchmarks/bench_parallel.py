@@ -2,6 +2,7 @@
 
     python benchmarks/bench_parallel.py [--rounds 3] [--workloads learn evolve]
                                         [--settings ...] [--json OUT]
+    python benchmarks/bench_parallel.py --summarize OUT    (the tables of earlier runs again)
 
 Two workloads, each run exactly as a user runs it (a fresh ``tol`` process per measurement):
 
@@ -222,8 +223,10 @@ def measure(
 
 def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
     """Per workload and setting: median wall and run times, evaluations per second, speed-ups
-    over 1 worker (of the whole command and of the run alone), and the 2-worker ceiling (from
-    the 1-worker runs, whose lives' times no other worker disturbs)."""
+    over 1 worker (of the whole command and of the run alone; and *paired*: the median, over
+    the rounds, of the whole command's speed-up within one round, which a drift of the
+    machine's speed between rounds does not touch), and the 2-worker ceiling (from the
+    1-worker runs, whose lives' times no other worker disturbs)."""
     rows: list[dict[str, Any]] = []
     for workload in dict.fromkeys(r.workload for r in results):
         mine = [r for r in results if r.workload == workload]
@@ -246,6 +249,9 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
                 "run_evaluations_per_s": runs[0].evaluations / run,
                 "speedup_over_1": base_wall / wall,
                 "run_speedup_over_1": base_run / run,
+                "paired_speedup_over_1": statistics.median(paired := [
+                    one.wall_s / other.wall_s for one, other in zip(base, runs, strict=True)]),
+                "paired_speedup_range": [min(paired), max(paired)],
                 "ceiling_2_workers": statistics.median(r.ceiling_2 for r in base),
                 "cpu_s_per_evaluation": statistics.median(r.cpu_s for r in runs)
                 / runs[0].evaluations,
@@ -257,14 +263,16 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
 def markdown(rows: list[dict[str, Any]], load: float) -> str:
     lines = [f"(load average at the end {load:.1f})", "",
              "| workload | setting | wall s (range) | run s | evaluations/s (run) | x 1 worker "
-             "(run) | CPU s/evaluation |",
-             "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
+             "(run) | x 1 worker, paired (range) | CPU s/evaluation |",
+             "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in rows:
         low, high = r["wall_s_range"]
+        paired_low, paired_high = r["paired_speedup_range"]
         lines.append(f"| {r['workload']} | {r['setting']} | {r['wall_s']:.1f} "
                      f"({low:.1f}-{high:.1f}) | {r['run_s']:.1f} | "
                      f"{r['evaluations_per_s']:.2f} ({r['run_evaluations_per_s']:.2f}) | "
                      f"{r['speedup_over_1']:.2f} ({r['run_speedup_over_1']:.2f}) | "
+                     f"{r['paired_speedup_over_1']:.2f} ({paired_low:.2f}-{paired_high:.2f}) | "
                      f"{r['cpu_s_per_evaluation']:.3f} |")
     ceilings = {r["workload"]: r["ceiling_2_workers"] for r in rows}
     lines += ["", "2-worker ceilings left by the barriers: " + ", ".join(
@@ -282,9 +290,16 @@ def main() -> None:
                         help="raw 30-s episodes per process for the machine's own speed-up "
                         "measured in every round (0: not measured)")
     parser.add_argument("--json", type=Path, default=None, help="write the results here")
+    parser.add_argument("--summarize", type=Path, default=None, metavar="JSON",
+                        help="summarize the runs of an earlier --json file again (no runs)")
     args = parser.parse_args()
     raw: list[float] = []
-    results = measure(args.workloads, args.settings, args.rounds, raw, args.raw_episodes)
+    if args.summarize is not None:
+        earlier = json.loads(args.summarize.read_text())
+        results = [Measurement(**run) for run in earlier["runs"]]
+        raw = earlier["raw_2_process_speedup_per_round"]
+    else:
+        results = measure(args.workloads, args.settings, args.rounds, raw, args.raw_episodes)
     rows = summarize(results)
     load = os.getloadavg()[0]
     print(markdown(rows, load))

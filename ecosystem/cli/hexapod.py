@@ -134,11 +134,14 @@ def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
         WalkSettings,
         evolve_walking,
         is_tripod_table,
+        walking_ga_learner,
         walking_ga_trials,
     )
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
-    keep = min(int(options.get("keep", 15)), args.population)  # the learner checks it
+    walking_ga_learner(args.seed, population=args.population, **options)  # bad options fail here,
+    # before the progress bar
+    keep = int(options.get("keep", 15))
     announce_work("hexapod ga", episodes=walking_ga_trials(args.generations, args.population, keep),
                   episode_s=settings.steps * settings.automaton_period_s,
                   settle_s=settings.settle_s)

@@ -46,6 +46,7 @@ if TYPE_CHECKING:
     from bodies.plan import BodyPlan
     from brains.base import Brain
     from ecosystem.life.batch_evaluator import LearningProgress
+    from ecosystem.life.learner_setup import InfancySetup
     from ecosystem.life.learning import LearningResult
     from ecosystem.sim.episode import EpisodeSettings
 
@@ -97,11 +98,8 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ecosystem.life.infancy import learn
-    from ecosystem.life.learner_setup import prepare_infancy
     from ecosystem.life.learning import check_budget
     from ecosystem.runs.executors import open_executor
-    from ecosystem.sim.episode import EpisodeSettings
 
     if args.brain == "ca":  # the hexapod's automata learn by their own study's loops
         from ecosystem.cli.hexapod import learn_command
@@ -111,6 +109,41 @@ def run(args: argparse.Namespace) -> int:
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
     announce_work("learn", episodes=args.evaluations, episode_s=args.seconds)
+    # opened first: a pool's workers get ready while this process sets the learning up
+    executor_context = open_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
+    with executor_context as executor:
+        from ecosystem.life.infancy import learn
+
+        plan, setup, episode = _learning_setup(args)
+        with _ProgressBar(args.evaluations) as bar:
+            result = learn(
+                plan,
+                setup.brain,
+                setup.learner,
+                evaluations=args.evaluations,
+                episode=episode,
+                executor=executor,
+                progress=bar.update,
+                initial=setup.initial,
+            )
+    report = learning_report(args, result, setup.brain)
+    if args.json:
+        print(json.dumps(report), flush=True)
+    else:
+        _print_summary(report)
+    if args.rrd is not None:  # after the result is out: a failing recording never loses it
+        try:
+            _record(args.rrd, plan, setup.brain, result, episode)
+        except (OSError, RuntimeError) as error:
+            raise UserError(f"--rrd {args.rrd}: cannot write the recording ({error})") from None
+    return 0
+
+
+def _learning_setup(args: argparse.Namespace) -> tuple[BodyPlan, InfancySetup, EpisodeSettings]:
+    """The body, the brain and learner (checked), and the episodes of ``args``."""
+    from ecosystem.life.learner_setup import prepare_infancy
+    from ecosystem.sim.episode import EpisodeSettings
+
     plan = resolve_body(args.body)
     brain = make_named_brain(args.brain, plan)
     x0 = read_x0(args.x0, tuple(brain.parameter_names())) if args.x0 is not None else None
@@ -124,30 +157,7 @@ def run(args: argparse.Namespace) -> int:
         options=parse_options(args.option),
         evaluations=args.evaluations,
     )
-    episode = EpisodeSettings(seconds=args.seconds, fitness=args.fitness)
-    executor_context = open_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
-    with executor_context as executor, _ProgressBar(args.evaluations) as bar:
-        result = learn(
-            plan,
-            setup.brain,
-            setup.learner,
-            evaluations=args.evaluations,
-            episode=episode,
-            executor=executor,
-            progress=bar.update,
-            initial=setup.initial,
-        )
-    report = learning_report(args, result, setup.brain)
-    if args.json:
-        print(json.dumps(report), flush=True)
-    else:
-        _print_summary(report)
-    if args.rrd is not None:  # after the result is out: a failing recording never loses it
-        try:
-            _record(args.rrd, plan, setup.brain, result, episode)
-        except (OSError, RuntimeError) as error:
-            raise UserError(f"--rrd {args.rrd}: cannot write the recording ({error})") from None
-    return 0
+    return plan, setup, EpisodeSettings(seconds=args.seconds, fitness=args.fitness)
 
 
 def make_named_brain(name: str, plan: BodyPlan) -> Brain:

@@ -37,6 +37,11 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+POOL_COMMANDS: frozenset[str] = frozenset({"learn", "evolve"})
+"""Commands that run their work on a local worker pool unless told otherwise (``--workers 1``,
+``--executor dask``): ``tol`` starts the pool's fork server as it starts, for them."""
+
+
 class OneLineParser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr (exit code 2), like ``tol``'s own."""
 
@@ -70,6 +75,32 @@ def chosen_command(argv: Sequence[str]) -> str | None:
     return word if word in COMMANDS else None
 
 
+def likely_pool(command: str | None, argv: Sequence[str]) -> bool:
+    """Whether ``tol argv`` (of ``command``) will most likely make a local worker pool: a
+    :data:`POOL_COMMANDS` command, a machine with several cores, and no ``--workers 1``,
+    ``--executor dask`` or ``--help`` on the command line. Only a matter of speed: a pool
+    made without it starts its fork server itself; one started for nothing only imported
+    modules on another core."""
+    if command not in POOL_COMMANDS or "-h" in argv or "--help" in argv:
+        return False
+    from ecosystem.runs.executors import default_workers
+
+    return default_workers() > 1 and _option(argv, "--workers") != "1" and (
+        _option(argv, "--executor") in (None, "local")
+    )
+
+
+def _option(argv: Sequence[str], name: str) -> str | None:
+    """The value of option ``name`` on the command line (its last one), or None."""
+    value = None
+    for index, word in enumerate(argv):
+        if word == name and index + 1 < len(argv):
+            value = argv[index + 1]
+        elif word.startswith(f"{name}="):
+            value = word.split("=", 1)[1]
+    return value
+
+
 def _command_module(module_name: str):  # type: ignore[no-untyped-def]
     try:
         return importlib.import_module(f"ecosystem.cli.{module_name}")
@@ -83,6 +114,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``tol`` with ``argv`` (default: the command line); the exit code."""
     arguments = list(sys.argv[1:] if argv is None else argv)
     command = chosen_command(arguments)
+    if likely_pool(command, arguments):  # its workers' imports run beside this process's own
+        from ecosystem.runs.worker_start import start_fork_server_early
+
+        start_fork_server_early()
     parser = build_parser(only=command if command is not None else "")
     try:
         args = parser.parse_args(arguments)

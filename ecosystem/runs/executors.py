@@ -11,9 +11,11 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   to ``retries`` times per task. The death of the forkserver itself is the same: the pool breaks,
   the next pool starts a new forkserver; a pool that cannot start its processes is rebuilt a few
   times and then fails the task with :class:`ExecutorError`, so no helper's death hangs a run.
-  The processes start together at the first submit (never for an executor that gets no work)
-  and live as long as the pool; how they start (one BLAS thread, imports done once, the user's
-  script not re-run) is :mod:`ecosystem.runs.worker_start`.
+  The fork server starts when the pool is made and imports what the workers need, beside the
+  caller's own start-up; the worker processes, forked from it, start together at the first
+  submit (never for an executor that gets no work) and live as long as the pool. How they start
+  (one BLAS thread, imports done once, the user's script not re-run) is
+  :mod:`ecosystem.runs.worker_start`.
 * ``kind="dask"``: a :class:`DaskExecutor` around ``distributed.Client(scheduler)``, or around a
   ``LocalCluster`` of ``workers`` single-threaded worker processes when no scheduler address is
   given. Tasks are submitted with ``pure=False`` (every evaluation runs, none is deduplicated) and
@@ -53,6 +55,7 @@ from ecosystem.runs.worker_start import (
     initialize_worker,
     main_script_hidden,
     single_blas_thread,
+    start_fork_server,
     worker_ready,
 )
 from genome.errors import TolError
@@ -187,6 +190,8 @@ class RetryingProcessPool(Executor):
         self.pool_generation = 0
         """How many times the pool was rebuilt after a worker died."""
         self._context = multiprocessing.get_context(safe_start_method())
+        if self._context.get_start_method() == "forkserver":
+            start_fork_server(self._context)  # imports the workers' modules from now on
         self._lock = threading.RLock()
         self._pool = self._new_pool()
         self._started = False

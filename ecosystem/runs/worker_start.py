@@ -10,9 +10,11 @@ Three things every worker process of a run gets, whatever starts it (the local p
   BLAS to one thread with ``threadpoolctl``; :func:`single_blas_thread` does the same, for the
   duration of a block, in the process that runs evaluations itself or drives the learners.
   (Dask's nanny sets the same variables in the workers it starts.)
-* **Imports once.** :func:`initialize_worker` imports :data:`WORKER_MODULES` (numpy, scipy,
-  PyBullet, the simulator, the life of an individual) when the process starts, so no task pays
-  for them; the pool keeps its processes for the whole run.
+* **Imports once.** Every worker has :data:`WORKER_MODULES` (numpy, scipy, PyBullet, the
+  simulator, the life of an individual) loaded before its first task, so no task pays for them;
+  the pool keeps its processes for the whole run. The local pool's fork server imports them
+  (:data:`FORKSERVER_PRELOAD`) as soon as the pool is made, beside the command's own start-up,
+  and its workers are forked with them loaded; elsewhere :func:`initialize_worker` imports them.
 * **No re-run of the user's script.** The ``spawn`` and ``forkserver`` start methods import the
   parent's ``__main__`` file in every new process, so a script that calls the library at its top
   level, without an ``if __name__ == "__main__":`` guard, would run again in each worker (and
@@ -25,12 +27,14 @@ Three things every worker process of a run gets, whatever starts it (the local p
 from __future__ import annotations
 
 import importlib
+import multiprocessing
 import os
 import sys
 import threading
 import types
 from collections.abc import Iterator
 from contextlib import contextmanager
+from multiprocessing.context import BaseContext
 
 from threadpoolctl import threadpool_limits
 
@@ -43,28 +47,47 @@ WORKER_MODULES: tuple[str, ...] = (
     "numpy", "scipy.linalg", "ecosystem.sim.world", "ecosystem.life.evaluation",
     "ecosystem.life.individual",
 )
-"""What a worker imports when it starts, besides PyBullet (imported without its banner)."""
+"""What a worker needs for any task, besides PyBullet (imported without its banner)."""
+
+FORKSERVER_PRELOAD: tuple[str, ...] = ("ecosystem.runs.worker_imports",)
+"""What the fork server of a local pool imports once, for all the workers it forks."""
 
 _HIDING = threading.Lock()
 """Serializes :func:`main_script_hidden` between the threads of one process."""
 
 
-def initialize_worker(modules: tuple[str, ...] = WORKER_MODULES) -> None:
-    """The initializer of a worker process: one BLAS thread, then ``modules`` imported."""
-    if "numpy" not in sys.modules:
-        for name in BLAS_THREAD_VARIABLES:
-            os.environ[name] = "1"
-    for module in modules:
-        importlib.import_module(module)
-    from ecosystem.sim.pybullet_quiet import import_pybullet
-
-    import_pybullet()
+def initialize_worker() -> None:
+    """The initializer of a worker process: one BLAS thread, :data:`WORKER_MODULES` imported
+    (nothing left to import in a worker forked from a preloaded fork server)."""
+    importlib.import_module("ecosystem.runs.worker_imports")
     threadpool_limits(limits=1)  # whatever loaded before the variables were set
 
 
 def worker_ready() -> int:
     """A no-op task: returns the worker's pid once the worker has started and initialized."""
     return os.getpid()
+
+
+def start_fork_server(context: BaseContext) -> None:
+    """Start the fork server of a ``forkserver`` ``context`` now, if it is not running yet, with
+    :data:`FORKSERVER_PRELOAD`: it imports the workers' modules in the background, while this
+    process goes on, and the workers forked from it later start at once. (The fork server is
+    one per process; one started earlier without the preload stays, and its workers import
+    the modules themselves.)"""
+    from multiprocessing import forkserver
+
+    context.set_forkserver_preload(list(FORKSERVER_PRELOAD))
+    forkserver.ensure_running()
+
+
+def start_fork_server_early() -> bool:
+    """Start the fork server that local pools use (:func:`start_fork_server`) before any pool
+    is made, where the platform has the ``forkserver`` method; whether it did. For a process
+    that will most likely make a pool soon: the workers' imports then run beside its own."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return False
+    start_fork_server(multiprocessing.get_context("forkserver"))
+    return True
 
 
 @contextmanager
@@ -95,9 +118,12 @@ def main_script_hidden() -> Iterator[None]:
 
 __all__ = [
     "BLAS_THREAD_VARIABLES",
+    "FORKSERVER_PRELOAD",
     "WORKER_MODULES",
     "initialize_worker",
     "main_script_hidden",
     "single_blas_thread",
+    "start_fork_server",
+    "start_fork_server_early",
     "worker_ready",
 ]

@@ -65,3 +65,10 @@ def test_learn_coop_q_writes_a_gait_recording(capsys, tmp_path: Path):
     assert rrd.stat().st_size > 0
     views = view_origins(rrd)
     assert ("TimeSeries", "trial/gait") in views and ("3D", "trial/world") in views
+
+
+def test_ga_options_out_of_range_exit_2_before_any_trial(capsys):
+    code, _, err = run(capsys, "hexapod", "ga", "--population", "4", "--generations", "1",
+                       "--workers", "1")
+    assert code == 2 and "keep must be in [2, population], got 15" in err
+    assert err.count("\n") == 1  # the one line, no progress bar before it

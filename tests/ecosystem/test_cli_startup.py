@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from ecosystem.cli.main import chosen_command
+from ecosystem.cli.main import chosen_command, likely_pool
 
 HEAVY = ("rerun", "pybullet", "scipy", "numpy", "dask")
 
@@ -50,3 +50,30 @@ def test_the_chosen_command_is_the_first_word_that_is_no_option(
     argv: list[str], command: str | None
 ) -> None:
     assert chosen_command(argv) == command
+
+
+@pytest.mark.parametrize(("argv", "expected"), [
+    (["evolve", "--run", "R"], True),
+    (["learn", "gecko", "--workers", "2"], True),
+    (["evolve", "--workers", "1"], False),
+    (["learn", "gecko", "--workers=1"], False),
+    (["evolve", "--workers", "2", "--workers", "1"], False),  # argparse keeps the last
+    (["evolve", "--executor", "dask", "--workers", "4"], False),
+    (["evolve", "--help"], False),
+    (["bodies"], False),
+    (["simulate", "gecko"], False),
+])
+def test_the_fork_server_starts_early_for_commands_that_will_make_a_pool(
+    argv: list[str], expected: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import ecosystem.runs.executors as executors
+
+    monkeypatch.setattr(executors, "default_workers", lambda: 2)
+    assert likely_pool(chosen_command(argv), argv) is expected
+
+
+def test_no_early_fork_server_on_one_core(monkeypatch: pytest.MonkeyPatch) -> None:
+    import ecosystem.runs.executors as executors
+
+    monkeypatch.setattr(executors, "default_workers", lambda: 1)
+    assert likely_pool("evolve", ["evolve"]) is False

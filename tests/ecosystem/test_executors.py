@@ -139,6 +139,28 @@ def test_local_workers_start_together_with_one_blas_thread_and_their_imports_don
     assert all(modules)
 
 
+FORK_SERVER_SCRIPT = """
+import os
+from ecosystem.runs.executors import RetryingProcessPool
+with RetryingProcessPool(1) as pool:
+    server = pool.submit(os.getppid).result(timeout=120)  # a worker's parent: the fork server
+    with open(f"/proc/{server}/maps", encoding="utf-8") as maps:
+        libraries = maps.read()
+print("pybullet" in libraries, "numpy" in libraries)
+"""
+
+
+@pytest.mark.skipif(safe_start_method() != "forkserver" or not Path("/proc/self/maps").exists(),
+                    reason="a Linux fork server")
+def test_the_fork_server_has_imported_the_workers_modules_before_it_forks_them() -> None:
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", FORK_SERVER_SCRIPT], capture_output=True,
+                          text=True, timeout=300, check=True)
+    assert done.stdout.split() == ["True", "True"]
+
+
 def test_dask_workers_have_one_blas_thread() -> None:
     with make_executor("dask", workers=1) as executor:
         threads = executor.submit(blas_threads).result(timeout=120)

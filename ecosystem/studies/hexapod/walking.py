@@ -121,6 +121,17 @@ def walking_ga_trials(generations: int, population: int, keep: int) -> int:
     return population + (generations - 1) * (population - keep)
 
 
+def walking_ga_learner(seed: int, *, population: int = 50, keep: int = 15,
+                       mutation_rate: float = 0.05) -> TableGA:
+    """The GA of sec. 5 over binary tables, seeded; LearnerError for options out of range."""
+    size = discretization("binary").table_size
+    learner = make_learner("ga", x0=np.zeros(size), bounds=(np.zeros(size), np.ones(size)),
+                           rng=np.random.default_rng(seed), population=population, keep=keep,
+                           mutation_rate=mutation_rate)
+    assert isinstance(learner, TableGA)
+    return learner
+
+
 def evolve_walking(plan: BodyPlan, settings: WalkSettings, seed: int, *, generations: int,
                    population: int = 50, keep: int = 15, mutation_rate: float = 0.05,
                    executor: Executor | None = None,
@@ -129,11 +140,8 @@ def evolve_walking(plan: BodyPlan, settings: WalkSettings, seed: int, *, generat
     """The GA of sec. 5 on the simulated hexapod; deterministic from ``seed``, whatever the
     ``executor`` (None: the trials run in this process); ``progress`` after every trial."""
     started = time.perf_counter()
-    size = discretization("binary").table_size
-    learner = make_learner("ga", x0=np.zeros(size), bounds=(np.zeros(size), np.ones(size)),
-                           rng=np.random.default_rng(seed), population=population, keep=keep,
-                           mutation_rate=mutation_rate)
-    assert isinstance(learner, TableGA)
+    learner = walking_ga_learner(seed, population=population, keep=keep,
+                                 mutation_rate=mutation_rate)
     total = walking_ga_trials(generations, population, keep)
     trials, best = 0, float("-inf")
 
@@ -268,5 +276,6 @@ __all__ = [
     "trial_distance",
     "trial_distances",
     "tripod_likeness",
+    "walking_ga_learner",
     "walking_ga_trials",
 ]
