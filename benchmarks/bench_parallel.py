@@ -295,13 +295,13 @@ def main() -> None:
     args = parser.parse_args()
     raw: list[float] = []
     if args.summarize is not None:
-        earlier = json.loads(args.summarize.read_text())
+        earlier = json.loads(args.summarize.read_text())  # runs in the order they ran
         results = [Measurement(**run) for run in earlier["runs"]]
         raw = earlier["raw_2_process_speedup_per_round"]
     else:
         results = measure(args.workloads, args.settings, args.rounds, raw, args.raw_episodes)
     rows = summarize(results)
-    load = os.getloadavg()[0]
+    load = earlier["load_average_1min"] if args.summarize is not None else os.getloadavg()[0]
     print(markdown(rows, load))
     if raw:
         print(f"\nraw PyBullet stepping, 2 processes over 1, per round: "

@@ -31,7 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ecosystem.cli.arguments import (
     frame_rate,
@@ -51,7 +51,10 @@ from ecosystem.cli.live import (
 from ecosystem.cli.outputs import writable_output
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
-from ecosystem.experiment.config import INHERITANCE_MODES, EvolveConfig
+from ecosystem.experiment.inheritance_modes import INHERITANCE_MODES
+
+if TYPE_CHECKING:
+    from ecosystem.experiment.config import EvolveConfig
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
@@ -136,7 +139,7 @@ def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
 def requested_config(args: argparse.Namespace, base: EvolveConfig | None = None) -> EvolveConfig:
     """The config file (or ``base``, or the built-in default) with the CLI overrides, its
     ``infancy.options`` being the options the infancies use (tuned ones included, as stored)."""
-    from ecosystem.experiment.config import load_config, with_overrides
+    from ecosystem.experiment.config import EvolveConfig, load_config, with_overrides
     from ecosystem.life.learner_setup import with_learner_options
 
     if args.config is not None:

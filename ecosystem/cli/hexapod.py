@@ -139,8 +139,7 @@ def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     )
 
     plan, settings = reference_plan("hexapod"), WalkSettings()
-    walking_ga_learner(args.seed, population=args.population, **options)  # bad options fail here,
-    # before the progress bar
+    walking_ga_learner(args.seed, population=args.population, **options)  # bad options: exit now
     keep = int(options.get("keep", 15))
     announce_work("hexapod ga", episodes=walking_ga_trials(args.generations, args.population, keep),
                   episode_s=settings.steps * settings.automaton_period_s,

@@ -98,6 +98,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ecosystem.life.infancy import learn
     from ecosystem.life.learning import check_budget
     from ecosystem.runs.executors import open_executor
 
@@ -109,23 +110,19 @@ def run(args: argparse.Namespace) -> int:
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
     announce_work("learn", episodes=args.evaluations, episode_s=args.seconds)
-    # opened first: a pool's workers get ready while this process sets the learning up
+    plan, setup, episode = _learning_setup(args)  # bad input fails before any executor exists
     executor_context = open_executor(args.executor, workers=args.workers, scheduler=args.scheduler)
-    with executor_context as executor:
-        from ecosystem.life.infancy import learn
-
-        plan, setup, episode = _learning_setup(args)
-        with _ProgressBar(args.evaluations) as bar:
-            result = learn(
-                plan,
-                setup.brain,
-                setup.learner,
-                evaluations=args.evaluations,
-                episode=episode,
-                executor=executor,
-                progress=bar.update,
-                initial=setup.initial,
-            )
+    with executor_context as executor, _ProgressBar(args.evaluations) as bar:
+        result = learn(
+            plan,
+            setup.brain,
+            setup.learner,
+            evaluations=args.evaluations,
+            episode=episode,
+            executor=executor,
+            progress=bar.update,
+            initial=setup.initial,
+        )
     report = learning_report(args, result, setup.brain)
     if args.json:
         print(json.dumps(report), flush=True)

@@ -39,7 +39,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 POOL_COMMANDS: frozenset[str] = frozenset({"learn", "evolve"})
 """Commands that run their work on a local worker pool unless told otherwise (``--workers 1``,
-``--executor dask``): ``tol`` starts the pool's fork server as it starts, for them."""
+``--executor dask``): ``tol`` starts the pool's fork server once their arguments are parsed."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -75,30 +75,18 @@ def chosen_command(argv: Sequence[str]) -> str | None:
     return word if word in COMMANDS else None
 
 
-def likely_pool(command: str | None, argv: Sequence[str]) -> bool:
-    """Whether ``tol argv`` (of ``command``) will most likely make a local worker pool: a
-    :data:`POOL_COMMANDS` command, a machine with several cores, and no ``--workers 1``,
-    ``--executor dask`` or ``--help`` on the command line. Only a matter of speed: a pool
-    made without it starts its fork server itself; one started for nothing only imported
-    modules on another core."""
-    if command not in POOL_COMMANDS or "-h" in argv or "--help" in argv:
+def likely_pool(args: argparse.Namespace) -> bool:
+    """Whether the parsed command ``args`` will most likely make a local worker pool: a
+    :data:`POOL_COMMANDS` command, a machine with several cores, no ``--workers 1`` and no Dask.
+    Only a matter of speed: a pool made without it imports in its workers, and one started for
+    nothing (a config file asking for one worker) only imported modules on another core."""
+    if args.command not in POOL_COMMANDS:
         return False
     from ecosystem.runs.executors import default_workers
 
-    return default_workers() > 1 and _option(argv, "--workers") != "1" and (
-        _option(argv, "--executor") in (None, "local")
-    )
-
-
-def _option(argv: Sequence[str], name: str) -> str | None:
-    """The value of option ``name`` on the command line (its last one), or None."""
-    value = None
-    for index, word in enumerate(argv):
-        if word == name and index + 1 < len(argv):
-            value = argv[index + 1]
-        elif word.startswith(f"{name}="):
-            value = word.split("=", 1)[1]
-    return value
+    executor = getattr(args, "executor", None)
+    return (default_workers() > 1 and getattr(args, "workers", None) != 1
+            and executor in (None, "local") and getattr(args, "scheduler", None) is None)
 
 
 def _command_module(module_name: str):  # type: ignore[no-untyped-def]
@@ -110,19 +98,30 @@ def _command_module(module_name: str):  # type: ignore[no-untyped-def]
         raise
 
 
+def _prepare_process(args: argparse.Namespace) -> None:
+    """What this process of ``tol`` sets up before its command runs: its allocator keeps the
+    memory of closed worlds (:mod:`ecosystem.sim.allocator`), and a command that will most
+    likely make a worker pool starts the pool's fork server now, whose imports then run beside
+    the command's own (:func:`ecosystem.runs.worker_start.start_fork_server_early`)."""
+    from ecosystem.sim.allocator import keep_freed_memory
+
+    keep_freed_memory()
+    if likely_pool(args):
+        from ecosystem.runs.worker_start import start_fork_server_early
+
+        start_fork_server_early()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``tol`` with ``argv`` (default: the command line); the exit code."""
     arguments = list(sys.argv[1:] if argv is None else argv)
     command = chosen_command(arguments)
-    if likely_pool(command, arguments):  # its workers' imports run beside this process's own
-        from ecosystem.runs.worker_start import start_fork_server_early
-
-        start_fork_server_early()
     parser = build_parser(only=command if command is not None else "")
     try:
         args = parser.parse_args(arguments)
     except SystemExit as exit_:  # --help (0) or a bad argument (2, already printed)
         return int(exit_.code or 0)
+    _prepare_process(args)
     module = _command_module(COMMANDS[args.command][0])
     if module is None:
         print(f"tol: error: command {args.command!r} is not available in this build",

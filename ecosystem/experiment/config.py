@@ -33,11 +33,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, get_args, get_origin
 
+from ecosystem.experiment.inheritance_modes import INHERITANCE_MODES, Inheritance
 from ecosystem.sim.episode import EpisodeSettings
 from genome.errors import TolError
 
-Inheritance = Literal["darwinian", "baldwinian", "lamarckian"]
-INHERITANCE_MODES: tuple[str, ...] = get_args(Inheritance)
 Scheme = Literal["plus", "comma", "steady-state"]
 Death = Literal["worst", "oldest"]
 

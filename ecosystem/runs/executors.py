@@ -11,10 +11,9 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   to ``retries`` times per task. The death of the forkserver itself is the same: the pool breaks,
   the next pool starts a new forkserver; a pool that cannot start its processes is rebuilt a few
   times and then fails the task with :class:`ExecutorError`, so no helper's death hangs a run.
-  The fork server starts when the pool is made and imports what the workers need, beside the
-  caller's own start-up; the worker processes, forked from it, start together at the first
-  submit (never for an executor that gets no work) and live as long as the pool. How they start
-  (one BLAS thread, imports done once, the user's script not re-run) is
+  The processes start together at the first submit (never for an executor that gets no work)
+  and live as long as the pool; how they start (one BLAS thread, imports done once, the user's
+  script not re-run, ``tol``'s fork server started early with the imports done) is
   :mod:`ecosystem.runs.worker_start`.
 * ``kind="dask"``: a :class:`DaskExecutor` around ``distributed.Client(scheduler)``, or around a
   ``LocalCluster`` of ``workers`` single-threaded worker processes when no scheduler address is
@@ -55,7 +54,6 @@ from ecosystem.runs.worker_start import (
     initialize_worker,
     main_script_hidden,
     single_blas_thread,
-    start_fork_server,
     worker_ready,
 )
 from genome.errors import TolError
@@ -190,8 +188,6 @@ class RetryingProcessPool(Executor):
         self.pool_generation = 0
         """How many times the pool was rebuilt after a worker died."""
         self._context = multiprocessing.get_context(safe_start_method())
-        if self._context.get_start_method() == "forkserver":
-            start_fork_server(self._context)  # imports the workers' modules from now on
         self._lock = threading.RLock()
         self._pool = self._new_pool()
         self._started = False
@@ -372,6 +368,9 @@ class DaskExecutor(Executor):
             self.client: Any = distributed.Client(self.cluster)
         else:
             self.client = _connect_client(distributed, scheduler)
+        from ecosystem.runs.dask_worker_setup import SimulatingWorker
+
+        self.client.register_plugin(SimulatingWorker())
         self._executor: Executor = self.client.get_executor(pure=False, retries=retries)
         self._closed = False
 

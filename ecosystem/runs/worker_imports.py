@@ -1,31 +1,61 @@
-"""Importing this module imports what every worker process needs, with one BLAS thread.
+"""Importing this module imports what every worker process needs, BLAS with one thread.
 
-It is the preload of the local pool's fork server (:mod:`ecosystem.runs.executors`): the server
-imports it once when the pool is made, so every worker forked from it starts with these modules
-already loaded, instead of importing them itself at its first task. Worker initializers import it
-too (:func:`ecosystem.runs.worker_start.initialize_worker`), where it costs nothing after a
-preload. Only worker processes and the fork server import it: in a process where numpy is not
-loaded yet it sets :data:`~ecosystem.runs.worker_start.BLAS_THREAD_VARIABLES` to 1 for good.
+It is the preload of ``tol``'s fork server (:func:`ecosystem.runs.worker_start.
+start_fork_server_early`): the server imports it once, so every worker forked from it starts
+with these modules loaded instead of importing them at its first task. Worker initializers
+import it too (:func:`ecosystem.runs.worker_start.initialize_worker`), where it costs nothing
+after a preload. Only worker processes and the fork server import it. While it imports, the
+BLAS thread variables (:data:`~ecosystem.runs.worker_start.BLAS_THREAD_VARIABLES`) are 1, so
+numpy's and scipy's BLAS load with one thread (the variables are restored after), and Ctrl-C is
+ignored: the interrupt is the command's to
+handle, and a fork server that dies of it mid-import would print a traceback.
 """
 
 from __future__ import annotations
 
 import importlib
 import os
-import sys
+import signal
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from ecosystem.runs.worker_start import BLAS_THREAD_VARIABLES, WORKER_MODULES
 
 
-def _import_worker_modules() -> None:
-    if "numpy" not in sys.modules:
-        for name in BLAS_THREAD_VARIABLES:
-            os.environ[name] = "1"
-    for module in WORKER_MODULES:
-        importlib.import_module(module)
-    from ecosystem.sim.pybullet_quiet import import_pybullet
+@contextmanager
+def _one_blas_thread_environment() -> Iterator[None]:
+    saved = {name: os.environ.get(name) for name in BLAS_THREAD_VARIABLES}
+    os.environ.update(dict.fromkeys(BLAS_THREAD_VARIABLES, "1"))
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
 
-    import_pybullet()
+
+@contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    if threading.current_thread() is not threading.main_thread():
+        yield  # only the main thread may set signal handlers
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _import_worker_modules() -> None:
+    with _interrupts_ignored(), _one_blas_thread_environment():
+        for module in WORKER_MODULES:
+            importlib.import_module(module)
+        from ecosystem.sim.pybullet_quiet import import_pybullet
+
+        import_pybullet()
 
 
 _import_worker_modules()

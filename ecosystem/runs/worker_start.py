@@ -1,20 +1,24 @@
 """How worker processes start: one BLAS thread each, the heavy imports done once, no script re-run.
 
-Three things every worker process of a run gets, whatever starts it (the local pool of
+What every worker process of a run gets, whatever starts it (the local pool of
 :mod:`ecosystem.runs.executors`, or Dask's ``LocalCluster``):
 
 * **One BLAS thread.** A world is one core's work. The brains' small matrix products gain nothing
   from BLAS threads, and OpenBLAS threads that wake and spin take the core another worker needs
-  (an episode then burns more CPU than wall time). :func:`initialize_worker` sets
-  :data:`BLAS_THREAD_VARIABLES` to 1 before numpy loads in the worker and limits every loaded
-  BLAS to one thread with ``threadpoolctl``; :func:`single_blas_thread` does the same, for the
-  duration of a block, in the process that runs evaluations itself or drives the learners.
-  (Dask's nanny sets the same variables in the workers it starts.)
-* **Imports once.** Every worker has :data:`WORKER_MODULES` (numpy, scipy, PyBullet, the
-  simulator, the life of an individual) loaded before its first task, so no task pays for them;
-  the pool keeps its processes for the whole run. The local pool's fork server imports them
-  (:data:`FORKSERVER_PRELOAD`) as soon as the pool is made, beside the command's own start-up,
-  and its workers are forked with them loaded; elsewhere :func:`initialize_worker` imports them.
+  (an episode then burns more CPU than wall time). :func:`initialize_worker` has numpy load with
+  :data:`BLAS_THREAD_VARIABLES` at 1 and limits every loaded BLAS to one thread with
+  ``threadpoolctl``; :func:`single_blas_thread` does the same, for the duration of a block, in
+  the process that runs evaluations itself or drives the learners. (Dask's nanny sets the same
+  variables in the workers it starts.)
+* **Imports once.** A local pool's worker has :data:`WORKER_MODULES` (numpy, scipy, PyBullet,
+  the simulator, the life of an individual) loaded before its first task, so no task pays for
+  them; the pool keeps its processes for the whole run. ``tol`` starts the pool's fork server as
+  soon as its arguments are parsed (:func:`start_fork_server_early`), and the server imports
+  them once (:data:`FORKSERVER_PRELOAD`) beside the command's own start-up: the workers forked
+  from it later have them loaded. Elsewhere (a pool made by a script or a notebook, whose fork
+  server is left as the caller has it) :func:`initialize_worker` imports them.
+* **Memory kept for the next world.** :func:`initialize_worker` sets the worker's allocator to
+  keep what PyBullet frees (:mod:`ecosystem.sim.allocator`).
 * **No re-run of the user's script.** The ``spawn`` and ``forkserver`` start methods import the
   parent's ``__main__`` file in every new process, so a script that calls the library at its top
   level, without an ``if __name__ == "__main__":`` guard, would run again in each worker (and
@@ -34,7 +38,6 @@ import threading
 import types
 from collections.abc import Iterator
 from contextlib import contextmanager
-from multiprocessing.context import BaseContext
 
 from threadpoolctl import threadpool_limits
 
@@ -50,17 +53,20 @@ WORKER_MODULES: tuple[str, ...] = (
 """What a worker needs for any task, besides PyBullet (imported without its banner)."""
 
 FORKSERVER_PRELOAD: tuple[str, ...] = ("ecosystem.runs.worker_imports",)
-"""What the fork server of a local pool imports once, for all the workers it forks."""
+"""What ``tol``'s fork server imports once, for all the workers it forks."""
 
 _HIDING = threading.Lock()
 """Serializes :func:`main_script_hidden` between the threads of one process."""
 
 
 def initialize_worker() -> None:
-    """The initializer of a worker process: one BLAS thread, :data:`WORKER_MODULES` imported
-    (nothing left to import in a worker forked from a preloaded fork server)."""
+    """The initializer of a worker process: :data:`WORKER_MODULES` imported (nothing left to
+    import in a worker forked from ``tol``'s fork server), one BLAS thread, freed memory kept."""
+    from ecosystem.sim.allocator import keep_freed_memory
+
     importlib.import_module("ecosystem.runs.worker_imports")
     threadpool_limits(limits=1)  # whatever loaded before the variables were set
+    keep_freed_memory()
 
 
 def worker_ready() -> int:
@@ -68,25 +74,22 @@ def worker_ready() -> int:
     return os.getpid()
 
 
-def start_fork_server(context: BaseContext) -> None:
-    """Start the fork server of a ``forkserver`` ``context`` now, if it is not running yet, with
-    :data:`FORKSERVER_PRELOAD`: it imports the workers' modules in the background, while this
-    process goes on, and the workers forked from it later start at once. (The fork server is
-    one per process; one started earlier without the preload stays, and its workers import
-    the modules themselves.)"""
-    from multiprocessing import forkserver
-
-    context.set_forkserver_preload(list(FORKSERVER_PRELOAD))
-    forkserver.ensure_running()
-
-
 def start_fork_server_early() -> bool:
-    """Start the fork server that local pools use (:func:`start_fork_server`) before any pool
-    is made, where the platform has the ``forkserver`` method; whether it did. For a process
-    that will most likely make a pool soon: the workers' imports then run beside its own."""
+    """Start the fork server that local pools use now, before any pool is made, with
+    :data:`FORKSERVER_PRELOAD`, where the platform has the ``forkserver`` method; whether it did.
+
+    For ``tol``'s own process, when its command will most likely make a pool: the server imports
+    the workers' modules in the background while the command starts, and the workers forked
+    from it start at once. The fork server is one per process and its preload is a setting of
+    the process, so a library never calls this in a caller's process. A fork server running
+    already is left as it is.
+    """
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return False
-    start_fork_server(multiprocessing.get_context("forkserver"))
+    from multiprocessing import forkserver
+
+    multiprocessing.get_context("forkserver").set_forkserver_preload(list(FORKSERVER_PRELOAD))
+    forkserver.ensure_running()
     return True
 
 
@@ -123,7 +126,6 @@ __all__ = [
     "initialize_worker",
     "main_script_hidden",
     "single_blas_thread",
-    "start_fork_server",
     "start_fork_server_early",
     "worker_ready",
 ]

@@ -1,17 +1,19 @@
 """The C allocator of a process that runs episodes keeps the memory PyBullet frees, for reuse.
 
-A PyBullet DIRECT client allocates tens of megabytes in chunks above glibc's default mmap
-threshold (128 KiB) and frees them when it disconnects. By default glibc hands such memory back
-to the kernel (``munmap``, heap trimming), so the next episode's world faults every page in
-again: in a run of short episodes, about a million page faults per dozen lives and a tenth of
-the episode's time spent in the kernel. :func:`keep_freed_memory` sets a fixed mmap threshold and
-a high trim threshold (``mallopt``), so freed chunks stay in the heap and the next world reuses
-them. The process then keeps its peak heap (a few hundred megabytes at most) until it ends.
+A PyBullet DIRECT client allocates megabytes in chunks above glibc's default mmap threshold
+(128 KiB) and frees them when it disconnects. By default glibc hands such memory back to the
+kernel (``munmap``, heap trimming), so the next episode's world faults every page in again:
+about 9,400 page faults per short gecko episode, and a tenth of the time of a default
+``tol evolve`` life spent in the kernel. :func:`keep_freed_memory` sets a fixed mmap threshold
+and a trim threshold (``mallopt``), so freed chunks stay in the heap and the next world reuses
+them; the process keeps up to :data:`TRIM_THRESHOLD_BYTES` of free heap until it ends.
 
-It is a setting of the whole process and lasts; :class:`~ecosystem.sim.world.World` applies it
-when a world is made, so every process that simulates has it, in a pool, on a Dask worker or
-in the caller's own process. It changes where memory comes from, never what is computed. On a
-C library other than glibc it does nothing.
+It is a setting of the whole process that lasts, so the project sets it only in processes of
+its own: ``tol``'s (:mod:`ecosystem.cli.main`), the local pool's workers
+(:mod:`ecosystem.runs.worker_start`) and Dask workers running its tasks
+(:mod:`ecosystem.runs.dask_worker_setup`). A script or notebook that simulates in its own
+process can call it. It changes where memory comes from, never what is computed. On a C library
+other than glibc it does nothing.
 """
 
 from __future__ import annotations
@@ -23,9 +25,10 @@ M_TRIM_THRESHOLD = -1
 """glibc ``mallopt`` parameter: free memory at the top of the heap kept before trimming (bytes)."""
 M_MMAP_THRESHOLD = -3
 """glibc ``mallopt`` parameter: allocations from this size (bytes) get their own mapping."""
-MMAP_THRESHOLD_BYTES = 32 * 1024 * 1024
-"""Chunks below this come from the heap and are reused (glibc's largest allowed value)."""
-TRIM_THRESHOLD_BYTES = 512 * 1024 * 1024
+MMAP_THRESHOLD_BYTES = 4 * 1024 * 1024 * ctypes.sizeof(ctypes.c_long)
+"""Chunks below this come from the heap and are reused: glibc's largest allowed value (32 MiB
+on 64-bit systems)."""
+TRIM_THRESHOLD_BYTES = 256 * 1024 * 1024
 """Free heap kept for reuse before glibc returns it to the kernel."""
 
 
@@ -34,10 +37,9 @@ def keep_freed_memory() -> bool:
     if not _glibc():
         return False
     libc = ctypes.CDLL(None)  # the process's own symbols, glibc's among them
-    return bool(
-        libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
-        and libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES)
-    )
+    trim = libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES)
+    mmap = libc.mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
+    return bool(trim and mmap)
 
 
 def _glibc() -> bool:

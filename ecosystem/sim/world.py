@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from types import ModuleType, TracebackType
 from typing import Any
 
-from ecosystem.sim.allocator import keep_freed_memory
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.pybullet_quiet import import_pybullet
 
@@ -70,7 +69,6 @@ class World:
             raise SimError(f"World timestep_s must be > 0, got {timestep_s}")
         self.settings = settings if settings is not None else WorldSettings()
         self.timestep_s = float(timestep_s)
-        keep_freed_memory()  # the memory of the last world, reused (ecosystem.sim.allocator)
         self.pybullet: ModuleType = import_pybullet()
         self.client: int = self.pybullet.connect(self.pybullet.DIRECT)
         if self.client < 0:

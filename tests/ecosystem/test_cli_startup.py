@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from ecosystem.cli.main import chosen_command, likely_pool
+from ecosystem.cli.main import build_parser, chosen_command, likely_pool
 
 HEAVY = ("rerun", "pybullet", "scipy", "numpy", "dask")
 
@@ -55,12 +55,12 @@ def test_the_chosen_command_is_the_first_word_that_is_no_option(
 @pytest.mark.parametrize(("argv", "expected"), [
     (["evolve", "--run", "R"], True),
     (["learn", "gecko", "--workers", "2"], True),
+    (["learn", "gecko"], True),
     (["evolve", "--workers", "1"], False),
     (["learn", "gecko", "--workers=1"], False),
     (["evolve", "--workers", "2", "--workers", "1"], False),  # argparse keeps the last
     (["evolve", "--executor", "dask", "--workers", "4"], False),
-    (["evolve", "--help"], False),
-    (["bodies"], False),
+    (["evolve", "--scheduler", "tcp://10.0.0.5:8786"], False),
     (["simulate", "gecko"], False),
 ])
 def test_the_fork_server_starts_early_for_commands_that_will_make_a_pool(
@@ -69,11 +69,12 @@ def test_the_fork_server_starts_early_for_commands_that_will_make_a_pool(
     import ecosystem.runs.executors as executors
 
     monkeypatch.setattr(executors, "default_workers", lambda: 2)
-    assert likely_pool(chosen_command(argv), argv) is expected
+    args = build_parser(only=chosen_command(argv)).parse_args(argv)
+    assert likely_pool(args) is expected
 
 
 def test_no_early_fork_server_on_one_core(monkeypatch: pytest.MonkeyPatch) -> None:
     import ecosystem.runs.executors as executors
 
     monkeypatch.setattr(executors, "default_workers", lambda: 1)
-    assert likely_pool("evolve", ["evolve"]) is False
+    assert likely_pool(build_parser(only="evolve").parse_args(["evolve"])) is False

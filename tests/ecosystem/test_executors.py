@@ -140,8 +140,12 @@ def test_local_workers_start_together_with_one_blas_thread_and_their_imports_don
 
 
 FORK_SERVER_SCRIPT = """
-import os
+import os, sys
 from ecosystem.runs.executors import RetryingProcessPool
+from ecosystem.runs.worker_start import start_fork_server_early
+
+if sys.argv[1] == "early":  # as tol does
+    start_fork_server_early()
 with RetryingProcessPool(1) as pool:
     server = pool.submit(os.getppid).result(timeout=120)  # a worker's parent: the fork server
     with open(f"/proc/{server}/maps", encoding="utf-8") as maps:
@@ -150,15 +154,46 @@ print("pybullet" in libraries, "numpy" in libraries)
 """
 
 
-@pytest.mark.skipif(safe_start_method() != "forkserver" or not Path("/proc/self/maps").exists(),
-                    reason="a Linux fork server")
-def test_the_fork_server_has_imported_the_workers_modules_before_it_forks_them() -> None:
+def fork_server_libraries(how: str) -> list[str]:
+    """Whether the fork server of a pool's worker maps pybullet and numpy (``how``: ``early``,
+    as ``tol`` starts it, or as a library's pool leaves it)."""
     import subprocess
     import sys
 
-    done = subprocess.run([sys.executable, "-c", FORK_SERVER_SCRIPT], capture_output=True,
+    done = subprocess.run([sys.executable, "-c", FORK_SERVER_SCRIPT, how], capture_output=True,
                           text=True, timeout=300, check=True)
-    assert done.stdout.split() == ["True", "True"]
+    return done.stdout.split()
+
+
+@pytest.mark.skipif(safe_start_method() != "forkserver" or not Path("/proc/self/maps").exists(),
+                    reason="a Linux fork server")
+def test_tols_fork_server_has_imported_the_workers_modules_before_it_forks_them() -> None:
+    assert fork_server_libraries("early") == ["True", "True"]
+
+
+@pytest.mark.skipif(safe_start_method() != "forkserver" or not Path("/proc/self/maps").exists(),
+                    reason="a Linux fork server")
+def test_a_library_pool_leaves_the_callers_fork_server_as_it_is() -> None:
+    assert fork_server_libraries("library") == ["False", "False"]
+
+
+WORKER_IMPORTS_SCRIPT = """
+import os, sys
+import ecosystem.runs.worker_imports
+from threadpoolctl import threadpool_info
+print(os.environ.get("OPENBLAS_NUM_THREADS"),
+      sorted({i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}))
+"""
+
+
+def test_the_worker_imports_load_numpy_with_one_blas_thread_and_leave_the_environment() -> None:
+    import subprocess
+    import sys
+
+    environment = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    done = subprocess.run([sys.executable, "-c", WORKER_IMPORTS_SCRIPT], capture_output=True,
+                          text=True, timeout=300, check=True, env=environment)
+    assert done.stdout.split() == ["None", "[1]"]
 
 
 def test_dask_workers_have_one_blas_thread() -> None:

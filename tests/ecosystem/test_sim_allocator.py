@@ -9,17 +9,17 @@ import sys
 
 import pytest
 
-from ecosystem.sim.allocator import _glibc, keep_freed_memory
+from ecosystem.sim.allocator import _glibc
 
 EPISODES_SCRIPT = """
 import json, resource, sys
 from bodies.library import reference_plan
 from brains import make_brain
+from ecosystem.sim.allocator import keep_freed_memory
 from ecosystem.sim.episode import EpisodeSettings, run_episode
 
-if sys.argv[1] == "default":  # glibc as it starts: World must set the allocator itself
-    import ecosystem.sim.world as world_module
-    world_module.keep_freed_memory = lambda: False
+if sys.argv[1] == "kept" and not keep_freed_memory():
+    sys.exit("the allocator refused the setting")
 plan = reference_plan("gecko")
 brain = make_brain("cpg", plan)
 settings = EpisodeSettings(seconds=0.5, settle_s=0.1)
@@ -40,15 +40,10 @@ def page_faults_per_episode(mode: str) -> list[int]:
 
 
 @pytest.mark.skipif(not _glibc(), reason="the setting is glibc's")
-def test_the_setting_is_accepted_on_glibc() -> None:
-    assert keep_freed_memory() is True
-
-
-@pytest.mark.skipif(not _glibc(), reason="the setting is glibc's")
 def test_later_worlds_reuse_the_memory_of_earlier_ones() -> None:
     kept = page_faults_per_episode("kept")
     default = page_faults_per_episode("default")
-    # glibc's defaults return a world's big chunks to the kernel: every episode faults them in
+    # glibc as it starts returns a world's big chunks to the kernel: every episode faults them in
     assert min(default[1:]) > 2_000
     # kept: the second world onwards finds its memory in the heap
     assert max(kept[1:]) < min(default[1:]) / 5
