@@ -80,6 +80,10 @@ class Measurement:
     ceiling_2: float
     """The speed-up 2 workers could reach on this work with free communication and start-up:
     what its barriers leave (see :func:`learn_ceiling` and :func:`evolve_ceiling`)."""
+    ceiling_2_longest_first: float | None = None
+    """The same when each barrier's tasks start longest first, each on the first free worker
+    (what a scheduler reaches that knows the tasks' times but not the best split; for learn,
+    whose episodes take alike, the same as ``ceiling_2``; None in files of older runs)."""
 
 
 TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
@@ -138,7 +142,8 @@ def run_learn(setting: list[str], scratch: Path) -> Measurement:
     return Measurement(workload="learn", setting="", wall_s=wall,
                        evaluations=int(report["evaluations"]), run_s=float(report["wall_s"]),
                        cpu_s=cpu, fingerprint=json.dumps(report["curve"]),
-                       ceiling_2=learn_ceiling(int(report["evaluations"])))
+                       ceiling_2=(ceiling := learn_ceiling(int(report["evaluations"]))),
+                       ceiling_2_longest_first=ceiling)
 
 
 def learn_ceiling(evaluations: int) -> float:
@@ -168,6 +173,19 @@ def evolve_ceiling(lives: list[tuple[int, float]]) -> float:
     return total / makespans
 
 
+def evolve_longest_first_ceiling(lives: list[tuple[int, float]]) -> float:
+    """:func:`evolve_ceiling` when each generation's lives start longest first, each on the
+    worker that is free first (list scheduling), instead of in the best split."""
+    total = makespans = 0.0
+    for _, group in itertools.groupby(lives, key=lambda life: life[0]):
+        loads = [0.0, 0.0]
+        for wall in sorted((wall for _, wall in group), reverse=True):
+            total += wall
+            loads[loads.index(min(loads))] += wall
+        makespans += max(loads)
+    return total / makespans
+
+
 def run_evolve(setting: list[str], scratch: Path) -> Measurement:
     directory = scratch / f"run-{time.monotonic_ns()}"
     wall, cpu, _ = run_timed([*TOL, "evolve", "--run", str(directory), "--set",
@@ -183,7 +201,8 @@ def run_evolve(setting: list[str], scratch: Path) -> Measurement:
     return Measurement(workload="evolve", setting="", wall_s=wall,
                        evaluations=sum(int(r[1]) for r in rows), run_s=run_s, cpu_s=cpu,
                        fingerprint=json.dumps([[r[0], r[2], r[3]] for r in rows]),
-                       ceiling_2=evolve_ceiling([(int(r[4]), float(r[5])) for r in rows]))
+                       ceiling_2=evolve_ceiling(lives := [(int(r[4]), float(r[5])) for r in rows]),
+                       ceiling_2_longest_first=evolve_longest_first_ceiling(lives))
 
 
 RUNNERS = {"learn": run_learn, "evolve": run_evolve}
@@ -253,11 +272,19 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
                     one.wall_s / other.wall_s for one, other in zip(base, runs, strict=True)]),
                 "paired_speedup_range": [min(paired), max(paired)],
                 "ceiling_2_workers": statistics.median(r.ceiling_2 for r in base),
+                "ceiling_2_workers_longest_first": _median_or_none(
+                    [r.ceiling_2_longest_first for r in base]),
                 "cpu_s_per_evaluation": statistics.median(r.cpu_s for r in runs)
                 / runs[0].evaluations,
                 "same_results_in_every_setting": same,
             })
     return rows
+
+
+def _median_or_none(values: list[float | None]) -> float | None:
+    """The median of ``values``, or None if one is missing (files of older runs)."""
+    known = [v for v in values if v is not None]
+    return statistics.median(known) if known and len(known) == len(values) else None
 
 
 def markdown(rows: list[dict[str, Any]], load: float) -> str:
@@ -277,6 +304,11 @@ def markdown(rows: list[dict[str, Any]], load: float) -> str:
     ceilings = {r["workload"]: r["ceiling_2_workers"] for r in rows}
     lines += ["", "2-worker ceilings left by the barriers: " + ", ".join(
         f"{workload} {value:.3f}x" for workload, value in ceilings.items())]
+    in_order = {r["workload"]: r["ceiling_2_workers_longest_first"] for r in rows
+                if r.get("ceiling_2_workers_longest_first") is not None}
+    if in_order:
+        lines += ["... with each barrier's tasks started longest first: " + ", ".join(
+            f"{workload} {value:.3f}x" for workload, value in in_order.items())]
     return "\n".join(lines)
 
 
