@@ -84,9 +84,9 @@ def likely_pool(args: argparse.Namespace) -> bool:
         return False
     from ecosystem.runs.executors import default_workers
 
-    executor = getattr(args, "executor", None)
     return (default_workers() > 1 and getattr(args, "workers", None) != 1
-            and executor in (None, "local") and getattr(args, "scheduler", None) is None)
+            and getattr(args, "executor", None) in (None, "local")
+            and getattr(args, "scheduler", None) is None)
 
 
 def _command_module(module_name: str):  # type: ignore[no-untyped-def]

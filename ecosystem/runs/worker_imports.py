@@ -7,8 +7,8 @@ import it too (:func:`ecosystem.runs.worker_start.initialize_worker`), where it 
 after a preload. Only worker processes and the fork server import it. While it imports, the
 BLAS thread variables (:data:`~ecosystem.runs.worker_start.BLAS_THREAD_VARIABLES`) are 1, so
 numpy's and scipy's BLAS load with one thread (the variables are restored after), and Ctrl-C is
-ignored: the interrupt is the command's to
-handle, and a fork server that dies of it mid-import would print a traceback.
+ignored: the interrupt is the command's to handle, and a fork server that dies of it mid-import
+would print a traceback.
 """
 
 from __future__ import annotations
