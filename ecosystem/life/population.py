@@ -23,16 +23,16 @@ stored individuals. So :func:`evolve` simply walks the run from the start: indiv
 the store are taken from it (their stored genome is checked against the re-conceived one), the
 others live and are committed one by one as they finish. A run killed at any moment and started
 again therefore loses nothing, duplicates nothing, and ends exactly where an uninterrupted run
-ends. Infancies resume in their middle: a life runs in parts of
-``execution.infancy_checkpoint_every`` evaluations; after each part the main process stores the
-life's checkpoint (:mod:`ecosystem.life.life_checkpoint`) and lets it go on, and a resumed run
-starts each unfinished life from its stored checkpoint (checked to be the same genotype).
+ends. Infancies resume in their middle: every ``execution.infancy_checkpoint_every`` evaluations
+a life stops at a checkpoint, the main process stores it (:mod:`ecosystem.life.life_checkpoint`)
+and lets it go on, and a resumed run starts each unfinished life from its stored checkpoint
+(checked to be the same genotype).
 
-**Parallelism.** Generational runs let all children of a generation live in parallel (one task
-per child through the executor, the costliest first: :func:`expected_cost`; each infancy runs
-its episodes in its worker). Steady-state runs
-have one birth at a time; the child's infancy runs in the main process and its learner batches go
-through the executor.
+**Parallelism.** Generational runs let all children of a generation live in parallel, each life
+in parts of about a quarter of its infancy that run in whichever worker is free, the life with
+the most work left first (:mod:`ecosystem.life.parallel_lives`; each part runs its episodes in
+its worker). Steady-state runs have one birth at a time; the child's infancy runs in the main
+process and its learner batches go through the executor.
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
+from concurrent.futures import Executor, Future
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -50,7 +50,7 @@ from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
-from genome.errors import TolError
+from ecosystem.life.parallel_lives import ParallelLives
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""
@@ -138,25 +138,6 @@ def module_genes(body_json: str, *, source: str) -> frozenset[str]:
     genome = any_body_from_json(body_json, source=source)
     body = genome if isinstance(genome, BodyGenome) else grow_tree(genome)
     return frozenset(f"{path_name(s.path)}:{s.gene.module_type}" for s in iter_sites(body.root))
-
-
-def expected_cost(conception: Conception) -> tuple[int, int]:
-    """How costly the life of ``conception`` is expected to be: (active joints, modules) of its
-    developed body, (0, 0) for a body that does not develop. The active joints predict a life's
-    time best (rank correlation 0.80 over the default run's lives, modules 0.66).
-
-    A generation's lives start in this order, the costliest first (longest processing time
-    first), so that the last life of a generation rarely runs alone while the other workers wait
-    at the generation's end. Only the order of work depends on it, never a result.
-    """
-    from bodies.develop import develop
-    from genome.body_encoding import any_body_from_json
-
-    try:
-        plan = develop(any_body_from_json(conception.body_json, source="body genome"))
-    except TolError:
-        return (0, 0)
-    return (len(plan.active_joints), len(plan.modules))
 
 
 def diversity(rows: Sequence[IndividualRow], signature: Signature = body_signature) -> float:
@@ -288,27 +269,23 @@ class _Session:
         return row
 
     def live_all(self, conceptions: Sequence[Conception], generation: int) -> list[IndividualRow]:
-        """Rows of all ``conceptions``: stored ones, and the others lived in parallel (started
-        costliest first, :func:`expected_cost`)."""
+        """Rows of all ``conceptions``: stored ones, and the others lived in parallel, in parts
+        (:mod:`ecosystem.life.parallel_lives`)."""
         pending = [c for c in conceptions if self.known(c) is None]
         if self.executor is None or len(pending) <= 1:
             for conception in pending:
                 self.commit(self.live_here(conception), generation)
         else:
-            costliest_first = sorted(pending, key=lambda c: (*(-n for n in expected_cost(c)), c.id))
-            running: dict[Future[IndividualRow | LifeCheckpoint], Conception] = {
-                self.submit_part(c, self.checkpoint_of(c)): c for c in costliest_first
-            }
-            while running:
-                done, _ = wait(running, return_when=FIRST_COMPLETED)
-                for future in done:
-                    conception = running.pop(future)
-                    result = future.result()
-                    if isinstance(result, LifeCheckpoint):
-                        self.keep_checkpoint(result)
-                        running[self.submit_part(conception, result)] = conception
-                    else:
-                        self.commit(result, generation)
+            from ecosystem.runs.executors import parallel_slots
+
+            ParallelLives(
+                submit=self.submit_part,
+                budget=self.config.infancy.evaluations,
+                store_every=self.config.execution.infancy_checkpoint_every,
+                slots=parallel_slots(self.executor),
+                keep_checkpoint=self.keep_checkpoint,
+                commit=lambda row: self.commit(row, generation),
+            ).run([(c, self.checkpoint_of(c)) for c in pending])
         return [self.stored[c.id] for c in conceptions]
 
     def live_here(self, conception: Conception) -> IndividualRow:
@@ -324,12 +301,12 @@ class _Session:
             resume = result
 
     def submit_part(
-        self, conception: Conception, resume: LifeCheckpoint | None
+        self, conception: Conception, resume: LifeCheckpoint | None, pause_at: int | None
     ) -> Future[IndividualRow | LifeCheckpoint]:
-        """The next part of the life of ``conception``, in a worker."""
+        """The part of the life of ``conception`` from ``resume`` to ``pause_at``, in a worker."""
         assert self.executor is not None
         return self.executor.submit(self.live, conception, self.settings, resume=resume,
-                                    pause_at=self.pause_at(resume))
+                                    pause_at=pause_at)
 
     def pause_at(self, resume: LifeCheckpoint | None) -> int | None:
         """Where the next part of a life stops (None: it runs to its end)."""
@@ -468,7 +445,6 @@ __all__ = [
     "dies",
     "diversity",
     "evolve",
-    "expected_cost",
     "generation_row",
     "life_settings",
     "module_genes",

@@ -128,6 +128,23 @@ def check_scheduler_address(address: str) -> None:
         )
 
 
+QUEUED_AHEAD = 1
+"""Tasks kept waiting beside those running, so that a worker that frees starts the next at
+once (see :func:`parallel_slots`)."""
+
+
+def parallel_slots(executor: Executor) -> int | None:
+    """How many tasks to keep in flight on ``executor`` when the caller chooses the next one as
+    workers free: its worker processes (a Dask cluster: the threads of the workers connected
+    now) plus :data:`QUEUED_AHEAD`; None for an executor whose size is unknown."""
+    if isinstance(executor, RetryingProcessPool):
+        return executor.workers + QUEUED_AHEAD
+    if isinstance(executor, DaskExecutor):
+        threads = executor.threads()
+        return threads + QUEUED_AHEAD if threads > 0 else None
+    return None
+
+
 def open_executor(
     kind: str = "local", *, workers: int | None = None, scheduler: str | None = None
 ) -> AbstractContextManager[Executor | None]:
@@ -384,6 +401,10 @@ class DaskExecutor(Executor):
                 silence_logs=logging.ERROR,  # no shutdown chatter on the user's stderr
             )
 
+    def threads(self) -> int:
+        """The worker threads of the cluster, as connected now."""
+        return int(sum(self.client.nthreads().values()))
+
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         return self._executor.submit(fn, *args, **kwargs)
 
@@ -401,6 +422,7 @@ __all__ = [
     "CONNECT_TIMEOUT_S",
     "DEFAULT_RETRIES",
     "EXECUTOR_KINDS",
+    "QUEUED_AHEAD",
     "DaskExecutor",
     "ExecutorError",
     "ExecutorKind",
@@ -410,5 +432,6 @@ __all__ = [
     "make_executor",
     "open_execution",
     "open_executor",
+    "parallel_slots",
     "safe_start_method",
 ]

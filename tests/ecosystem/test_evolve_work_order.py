@@ -13,7 +13,8 @@ from bodies.library import reference_genome
 from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
 from ecosystem.experiment.store import IndividualRow, RunStore
 from ecosystem.life.individual import Conception
-from ecosystem.life.population import evolve, expected_cost
+from ecosystem.life.parallel_lives import expected_cost
+from ecosystem.life.population import evolve
 from genome.body_encoding import any_body_to_json
 from tests.ecosystem.evolve_fakes import fake_live, fake_signature
 

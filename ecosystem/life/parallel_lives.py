@@ -1,0 +1,175 @@
+"""A generation's lives spread over an executor's workers, in parts, longest work first.
+
+Run whole, one task per life, the lives of a generation leave workers idle at its end: the last
+life runs alone while the others wait for the next generation. So when lives run in parallel
+each runs as a chain of parts (:func:`ecosystem.life.individual.live` with ``pause_at``) of about
+a quarter of its infancy (:func:`part_evaluations`), each part in whichever worker is free, and
+the next part to start is that of the life with the most work left (longest processing time
+first):
+
+* lives not started yet come first, the costliest by :func:`expected_cost` first;
+* then the life whose remaining evaluations times the seconds per evaluation its earlier parts
+  took (their ``wall_s``) is the largest.
+
+At most one part per worker, plus one queued, is in flight (:func:`ecosystem.runs.executors.
+parallel_slots`; an executor of unknown size gets every life's next part at once, in that
+order). A chain of parts gives exactly the row of one uninterrupted life, so only the order of
+the work depends on any of this, never a result. A part's checkpoint is stored only when its
+life passed a multiple of ``execution.infancy_checkpoint_every`` evaluations since the last one
+stored, as a life lived whole in this process stores it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from dataclasses import dataclass
+
+from ecosystem.experiment.store import IndividualRow
+from ecosystem.life.individual import Conception
+from ecosystem.life.life_checkpoint import LifeCheckpoint
+from genome.errors import TolError
+
+PARTS_PER_LIFE = 4
+"""How many parts a life is cut into when lives run in parallel (a part is at least one
+evaluation; a learner's batch is never cut)."""
+
+PartResult = IndividualRow | LifeCheckpoint
+SubmitPart = Callable[[Conception, LifeCheckpoint | None, int | None], "Future[PartResult]"]
+"""Starts the part of a life from a checkpoint (None: its start) up to ``pause_at`` evaluations
+(None: to its end)."""
+
+
+def expected_cost(conception: Conception) -> tuple[int, int]:
+    """How costly the life of ``conception`` is expected to be: (active joints, modules) of its
+    developed body, (0, 0) for a body that does not develop. The active joints predict a life's
+    time best (rank correlation 0.80 over the default run's lives, modules 0.66). Lives not
+    started yet start in this order, the costliest first."""
+    from bodies.develop import develop
+    from genome.body_encoding import any_body_from_json
+
+    try:
+        plan = develop(any_body_from_json(conception.body_json, source="body genome"))
+    except TolError:
+        return (0, 0)
+    return (len(plan.active_joints), len(plan.modules))
+
+
+def part_evaluations(budget: int) -> int:
+    """Evaluations per part of an infancy of ``budget`` evaluations: a
+    :data:`PARTS_PER_LIFE`-th of it, rounded up."""
+    return max(1, math.ceil(budget / PARTS_PER_LIFE))
+
+
+def next_pause(done: int, *, budget: int, part: int, store_every: int) -> int | None:
+    """Where the part of a life that has ``done`` evaluations stops: the next multiple of
+    ``part`` or of ``store_every`` (0: none), whichever comes first; None at the budget."""
+    stops = [(done // part + 1) * part]
+    if store_every > 0:
+        stops.append((done // store_every + 1) * store_every)
+    pause = min(stops)
+    return None if pause >= budget else pause
+
+
+def passes_store_point(before: int, after: int, store_every: int) -> bool:
+    """Whether going from ``before`` to ``after`` evaluations passes a multiple of
+    ``store_every`` (0: never)."""
+    return store_every > 0 and after // store_every > before // store_every
+
+
+@dataclass(kw_only=True)
+class _Life:
+    """A life of the generation while its parts run."""
+
+    conception: Conception
+    order: int
+    """Its place among the lives not started, costliest first."""
+    resume: LifeCheckpoint | None
+    stored_evaluations: int
+    """Evaluations of its checkpoint in the store (0: none)."""
+    running: bool = False
+
+    @property
+    def done(self) -> int:
+        return self.resume.evaluations if self.resume is not None else 0
+
+    def work_left_s(self, budget: int) -> float:
+        """Expected seconds of work left (infinite before its first part: it has all of it)."""
+        if self.resume is None or self.resume.evaluations == 0:
+            return math.inf
+        return (budget - self.done) * self.resume.wall_s / self.resume.evaluations
+
+
+@dataclass(frozen=True, kw_only=True)
+class ParallelLives:
+    """How a generation's lives run in parts: the infancy's ``budget`` of evaluations, the
+    store's checkpoint interval ``store_every`` (0: none), and at most ``slots`` parts in
+    flight (None: every life's next part at once)."""
+
+    submit: SubmitPart
+    budget: int
+    store_every: int
+    slots: int | None
+    keep_checkpoint: Callable[[LifeCheckpoint], None]
+    commit: Callable[[IndividualRow], None]
+
+    def run(self, lives: Sequence[tuple[Conception, LifeCheckpoint | None]]) -> None:
+        """Live every one of ``lives`` (a conception and its stored checkpoint, or None) to its
+        end; rows are committed as their lives end. A part that fails raises here, after the
+        parts not started are cancelled."""
+        ranked = sorted(lives, key=lambda life: (*(-n for n in expected_cost(life[0])),
+                                                 life[0].id))
+        waiting = [
+            _Life(conception=conception, order=place, resume=checkpoint,
+                  stored_evaluations=checkpoint.evaluations if checkpoint is not None else 0)
+            for place, (conception, checkpoint) in enumerate(ranked)
+        ]
+        running: dict[Future[PartResult], _Life] = {}
+        try:
+            while waiting or running:
+                self._fill(waiting, running)
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    life = running.pop(future)
+                    if self._part_ended(life, future.result()):
+                        waiting.remove(life)
+        finally:
+            for future in running:
+                future.cancel()
+
+    def _fill(self, waiting: list[_Life], running: dict[Future[PartResult], _Life]) -> None:
+        """Start parts of the lives with the most work left until the slots are full."""
+        idle = [life for life in waiting if not life.running]
+        idle.sort(key=lambda life: (-life.work_left_s(self.budget), life.order))
+        for life in idle:
+            if self.slots is not None and len(running) >= self.slots:
+                return
+            life.running = True
+            pause = next_pause(life.done, budget=self.budget,
+                               part=part_evaluations(self.budget), store_every=self.store_every)
+            running[self.submit(life.conception, life.resume, pause)] = life
+
+    def _part_ended(self, life: _Life, result: PartResult) -> bool:
+        """Keep what a part gave; whether its life ended."""
+        life.running = False
+        if isinstance(result, IndividualRow):
+            self.commit(result)
+            return True
+        if passes_store_point(life.stored_evaluations, result.evaluations, self.store_every):
+            self.keep_checkpoint(result)
+            life.stored_evaluations = result.evaluations
+        life.resume = result
+        return False
+
+
+__all__ = [
+    "PARTS_PER_LIFE",
+    "ParallelLives",
+    "PartResult",
+    "SubmitPart",
+    "expected_cost",
+    "next_pause",
+    "part_evaluations",
+    "passes_store_point",
+]

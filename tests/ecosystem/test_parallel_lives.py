@@ -1,0 +1,185 @@
+"""A generation's lives in parts: where parts stop, which part runs next, what is stored."""
+
+from __future__ import annotations
+
+import dataclasses
+import threading
+import time
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
+from typing import Any
+
+import pytest
+
+from bodies.library import reference_genome
+from ecosystem.experiment.store import IndividualRow
+from ecosystem.life.individual import Conception
+from ecosystem.life.life_checkpoint import LifeCheckpoint
+from ecosystem.life.parallel_lives import (
+    ParallelLives,
+    PartResult,
+    next_pause,
+    part_evaluations,
+    passes_store_point,
+)
+from ecosystem.runs.executors import QUEUED_AHEAD, RetryingProcessPool, parallel_slots
+from genome.body_encoding import any_body_to_json
+
+BODIES = {1: "snake", 2: "gecko", 3: "[not a body]"}
+"""Expected cost: snake (8 active joints) > gecko (6) > a body that does not develop."""
+SECONDS_PER_EVALUATION = {1: 1.0, 2: 3.0, 3: 0.5}
+BUDGET = 8
+
+
+def _conception(individual_id: int) -> Conception:
+    name = BODIES[individual_id]
+    body = name if name.startswith("[") else any_body_to_json(reference_genome(name))
+    return Conception(id=individual_id, generation=0, slot=individual_id - 1, parents=(),
+                      born_at=0.0, body_json=body, brain_json="[]")
+
+
+@dataclasses.dataclass(frozen=True)
+class _Pause:
+    """Stands in for an infancy's pause: only its evaluations matter here."""
+
+    evaluations: int
+
+
+def _row(conception: Conception, evaluations: int) -> IndividualRow:
+    return IndividualRow(
+        id=conception.id, generation=0, slot=conception.slot, parents=(), born_at=0.0,
+        finished_at=0.0, body_genome=conception.body_json, brain_genome="[]",
+        learned_brain="[]", fitness=float(conception.id), initial_fitness=0.0,
+        evaluations=evaluations, curve=(0.0,) * evaluations, reason="ok", wall_s=0.0,
+        descriptors={}, terms={},
+    )
+
+
+def fake_part(conception: Conception, resume: LifeCheckpoint | None,
+              pause_at: int | None) -> PartResult:
+    """A life whose evaluations each take :data:`SECONDS_PER_EVALUATION` (of ``wall_s``)."""
+    done = resume.evaluations if resume is not None else 0
+    end = BUDGET if pause_at is None else pause_at
+    assert done < end <= BUDGET
+    if end == BUDGET:
+        return _row(conception, end)
+    return LifeCheckpoint(individual_id=conception.id, body_json=conception.body_json,
+                          brain_json="[]", infancy=_Pause(end),  # type: ignore[arg-type]
+                          wall_s=end * SECONDS_PER_EVALUATION[conception.id])
+
+
+class _Parts:
+    """Submits :func:`fake_part` to ``executor``; records every part and the most in flight."""
+
+    def __init__(self, executor: Executor) -> None:
+        self.executor = executor
+        self.started: list[tuple[int, int]] = []
+        self.in_flight = 0
+        self.most_in_flight = 0
+        self._lock = threading.Lock()
+
+    def submit(self, conception: Conception, resume: LifeCheckpoint | None,
+               pause_at: int | None) -> Future[PartResult]:
+        with self._lock:
+            self.started.append((conception.id, resume.evaluations if resume else 0))
+            self.in_flight += 1
+            self.most_in_flight = max(self.most_in_flight, self.in_flight)
+        return self.executor.submit(self._run, conception, resume, pause_at)
+
+    def _run(self, *args: Any) -> PartResult:
+        time.sleep(0.002)
+        with self._lock:
+            self.in_flight -= 1
+        return fake_part(*args)
+
+
+def _lives(parts: _Parts, *, slots: int | None, store_every: int = 0,
+           checkpoints: dict[int, LifeCheckpoint] | None = None
+           ) -> tuple[list[IndividualRow], list[tuple[int, int]]]:
+    rows: list[IndividualRow] = []
+    stored: list[tuple[int, int]] = []
+    ParallelLives(
+        submit=parts.submit, budget=BUDGET, store_every=store_every, slots=slots,
+        keep_checkpoint=lambda c: stored.append((c.individual_id, c.evaluations)),
+        commit=rows.append,
+    ).run([(_conception(i), (checkpoints or {}).get(i)) for i in BODIES])
+    return rows, stored
+
+
+def test_parts_stop_at_multiples_of_the_part_or_the_store_interval() -> None:
+    assert part_evaluations(12) == 3 and part_evaluations(2) == 1 and part_evaluations(13) == 4
+    pauses, done = [], 0
+    while (pause := next_pause(done, budget=12, part=3, store_every=5)) is not None:
+        pauses.append(pause)
+        done = pause
+    assert pauses == [3, 5, 6, 9, 10]
+    assert next_pause(0, budget=12, part=3, store_every=0) == 3
+    assert next_pause(10, budget=12, part=12, store_every=25) is None
+    assert [passes_store_point(a, b, 5) for a, b in [(3, 5), (5, 6), (6, 9), (9, 10)]] == [
+        True, False, False, True]
+    assert not passes_store_point(0, 12, 0)
+
+
+def test_unstarted_lives_go_costliest_first_then_the_most_work_left() -> None:
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        parts = _Parts(pool)
+        rows, _ = _lives(parts, slots=1)
+    # parts of 2 evaluations; then work left = evaluations left x seconds per evaluation,
+    # ties to the costlier body: gecko 18 s, 12 s, then 6 s against snake's 6 s (snake), ...
+    assert parts.started == [(1, 0), (2, 0), (3, 0), (2, 2), (2, 4), (1, 2), (2, 6), (1, 4),
+                             (3, 2), (1, 6), (3, 4), (3, 6)]
+    assert sorted(row.id for row in rows) == [1, 2, 3]
+
+
+@pytest.mark.parametrize("slots", [1, 2, 3, None])
+def test_at_most_the_slots_run_and_every_life_ends_once(slots: int | None) -> None:
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parts = _Parts(pool)
+        rows, _ = _lives(parts, slots=slots)
+    assert parts.most_in_flight <= (slots or len(BODIES))
+    assert sorted(row.id for row in rows) == [1, 2, 3]
+    assert all(row.evaluations == BUDGET for row in rows)
+    assert len(parts.started) == 3 * (BUDGET // part_evaluations(BUDGET))
+
+
+def test_checkpoints_are_stored_only_past_a_multiple_of_the_interval() -> None:
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        _, stored = _lives(_Parts(pool), slots=2, store_every=3)
+    # parts stop at 2, 3, 4, 6; the store gets those past 3 and 6 (8 is the end: a row)
+    assert sorted(stored) == [(i, e) for i in (1, 2, 3) for e in (3, 6)]
+
+
+def test_a_life_resumes_from_its_stored_checkpoint_with_its_measured_pace() -> None:
+    stored = fake_part(_conception(3), None, 6)
+    assert isinstance(stored, LifeCheckpoint)
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        parts = _Parts(pool)
+        _lives(parts, slots=1, store_every=4, checkpoints={3: stored})
+    assert (3, 6) in parts.started and (3, 0) not in parts.started
+    assert parts.started[:2] == [(1, 0), (2, 0)]  # unstarted lives first
+
+
+def test_a_failing_part_raises_and_cancels_the_parts_not_started() -> None:
+    def failing(conception: Conception, resume: LifeCheckpoint | None,
+                pause_at: int | None) -> Future[PartResult]:
+        future: Future[PartResult] = Future()
+        if conception.id == 1:
+            future.set_exception(RuntimeError("worker lost"))
+        pending.append(future)
+        return future
+
+    pending: list[Future[PartResult]] = []
+    with pytest.raises(RuntimeError, match="worker lost"):
+        ParallelLives(submit=failing, budget=BUDGET, store_every=0, slots=None,
+                      keep_checkpoint=lambda c: None, commit=lambda r: None,
+                      ).run([(_conception(i), None) for i in BODIES])
+    assert [f.cancelled() for f in pending] == [False, True, True]
+
+
+def test_slots_are_the_pool_workers_and_one_queued() -> None:
+    pool = RetryingProcessPool(3)
+    try:
+        assert parallel_slots(pool) == 3 + QUEUED_AHEAD
+    finally:
+        pool.shutdown()
+    with ThreadPoolExecutor(max_workers=2) as threads:
+        assert parallel_slots(threads) is None
