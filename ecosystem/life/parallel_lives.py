@@ -2,43 +2,53 @@
 
 Run whole, one task per life, the lives of a generation leave workers idle at its end: the last
 life runs alone while the others wait for the next generation. So when lives run in parallel
-each runs as a chain of parts (:func:`ecosystem.life.individual.live` with ``pause_at``) of about
-a quarter of its infancy (:func:`part_evaluations`), each part in whichever worker is free, and
-the next part to start is that of the life with the most work left (longest processing time
-first):
+each runs as a chain of parts (:func:`ecosystem.life.individual.live` with ``pause_at``), each
+part half of the evaluations its life has left (:func:`next_pause`: parts shrink toward the
+generation's end, where a long part would keep the others waiting), each in whichever worker is
+free, and the next part to start is that of the life with the most work left (longest
+processing time first):
 
 * lives not started yet come first, the costliest by :func:`expected_cost` first;
 * then the life whose remaining evaluations times the seconds per evaluation its earlier parts
   took (their ``wall_s``) is the largest.
 
-At most one part per worker, plus one queued, is in flight (:func:`ecosystem.runs.executors.
-parallel_slots`; an executor of unknown size gets every life's next part at once, in that
-order). A chain of parts gives exactly the row of one uninterrupted life, so only the order of
-the work depends on any of this, never a result. A part's checkpoint is stored only when its
-life passed a multiple of ``execution.infancy_checkpoint_every`` evaluations since the last one
-stored, as a life lived whole in this process stores it.
+At most one part per worker, plus one queued, is in flight (an executor's ``task_slots()``, as
+the project's executors have it: :func:`slots_of`; an executor of unknown size gets every life's
+next part at once, in that order). A chain of parts gives exactly the row of one uninterrupted
+life, so only the order of the work depends on any of this, never a result. A part's checkpoint
+is stored only when its life passed a multiple of ``execution.infancy_checkpoint_every``
+evaluations since the last one stored.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import Conception
 from ecosystem.life.life_checkpoint import LifeCheckpoint
 from genome.errors import TolError
 
-PARTS_PER_LIFE = 4
-"""How many parts a life is cut into when lives run in parallel (a part is at least one
-evaluation; a learner's batch is never cut)."""
-
 PartResult = IndividualRow | LifeCheckpoint
 SubmitPart = Callable[[Conception, LifeCheckpoint | None, int | None], "Future[PartResult]"]
 """Starts the part of a life from a checkpoint (None: its start) up to ``pause_at`` evaluations
 (None: to its end)."""
+
+
+@runtime_checkable
+class SizedExecutor(Protocol):
+    """An executor that knows how many tasks are worth keeping in flight on it."""
+
+    def task_slots(self) -> int | None: ...
+
+
+def slots_of(executor: Executor) -> int | None:
+    """The tasks worth keeping in flight on ``executor`` (None: unknown)."""
+    return executor.task_slots() if isinstance(executor, SizedExecutor) else None
 
 
 def expected_cost(conception: Conception) -> tuple[int, int]:
@@ -56,16 +66,12 @@ def expected_cost(conception: Conception) -> tuple[int, int]:
     return (len(plan.active_joints), len(plan.modules))
 
 
-def part_evaluations(budget: int) -> int:
-    """Evaluations per part of an infancy of ``budget`` evaluations: a
-    :data:`PARTS_PER_LIFE`-th of it, rounded up."""
-    return max(1, math.ceil(budget / PARTS_PER_LIFE))
-
-
-def next_pause(done: int, *, budget: int, part: int, store_every: int) -> int | None:
-    """Where the part of a life that has ``done`` evaluations stops: the next multiple of
-    ``part`` or of ``store_every`` (0: none), whichever comes first; None at the budget."""
-    stops = [(done // part + 1) * part]
+def next_pause(done: int, *, budget: int, store_every: int) -> int | None:
+    """Where the part of a life that has ``done`` of its ``budget`` evaluations stops: after
+    half of those left (rounded up; 12 go as 6, 3, 2, 1), or at the next multiple of
+    ``store_every`` (0: none) if that comes first; None at the budget. A part ends at its
+    learner's first checkpoint at or after this (a batch is never cut)."""
+    stops = [done + math.ceil((budget - done) / 2)]
     if store_every > 0:
         stops.append((done // store_every + 1) * store_every)
     pause = min(stops)
@@ -146,8 +152,7 @@ class ParallelLives:
             if self.slots is not None and len(running) >= self.slots:
                 return
             life.running = True
-            pause = next_pause(life.done, budget=self.budget,
-                               part=part_evaluations(self.budget), store_every=self.store_every)
+            pause = next_pause(life.done, budget=self.budget, store_every=self.store_every)
             running[self.submit(life.conception, life.resume, pause)] = life
 
     def _part_ended(self, life: _Life, result: PartResult) -> bool:
@@ -164,12 +169,12 @@ class ParallelLives:
 
 
 __all__ = [
-    "PARTS_PER_LIFE",
     "ParallelLives",
     "PartResult",
+    "SizedExecutor",
     "SubmitPart",
     "expected_cost",
     "next_pause",
-    "part_evaluations",
     "passes_store_point",
+    "slots_of",
 ]

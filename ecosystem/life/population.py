@@ -50,7 +50,7 @@ from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
-from ecosystem.life.parallel_lives import ParallelLives
+from ecosystem.life.parallel_lives import ParallelLives, slots_of
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""
@@ -276,13 +276,11 @@ class _Session:
             for conception in pending:
                 self.commit(self.live_here(conception), generation)
         else:
-            from ecosystem.runs.executors import parallel_slots
-
             ParallelLives(
                 submit=self.submit_part,
                 budget=self.config.infancy.evaluations,
                 store_every=self.config.execution.infancy_checkpoint_every,
-                slots=parallel_slots(self.executor),
+                slots=slots_of(self.executor),
                 keep_checkpoint=self.keep_checkpoint,
                 commit=lambda row: self.commit(row, generation),
             ).run([(c, self.checkpoint_of(c)) for c in pending])

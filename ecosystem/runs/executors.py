@@ -129,20 +129,8 @@ def check_scheduler_address(address: str) -> None:
 
 
 QUEUED_AHEAD = 1
-"""Tasks kept waiting beside those running, so that a worker that frees starts the next at
-once (see :func:`parallel_slots`)."""
-
-
-def parallel_slots(executor: Executor) -> int | None:
-    """How many tasks to keep in flight on ``executor`` when the caller chooses the next one as
-    workers free: its worker processes (a Dask cluster: the threads of the workers connected
-    now) plus :data:`QUEUED_AHEAD`; None for an executor whose size is unknown."""
-    if isinstance(executor, RetryingProcessPool):
-        return executor.workers + QUEUED_AHEAD
-    if isinstance(executor, DaskExecutor):
-        threads = executor.threads()
-        return threads + QUEUED_AHEAD if threads > 0 else None
-    return None
+"""Tasks kept waiting beside those running when the caller picks the next task as workers
+free (``task_slots``), so that a worker that frees starts the next one at once."""
 
 
 def open_executor(
@@ -238,6 +226,10 @@ class RetryingProcessPool(Executor):
         for future in ready:
             future.result()
         self._started = True
+
+    def task_slots(self) -> int:
+        """How many tasks to keep in flight: one per worker and :data:`QUEUED_AHEAD`."""
+        return self.workers + QUEUED_AHEAD
 
     @property
     def started(self) -> bool:
@@ -401,9 +393,11 @@ class DaskExecutor(Executor):
                 silence_logs=logging.ERROR,  # no shutdown chatter on the user's stderr
             )
 
-    def threads(self) -> int:
-        """The worker threads of the cluster, as connected now."""
-        return int(sum(self.client.nthreads().values()))
+    def task_slots(self) -> int | None:
+        """How many tasks to keep in flight: one per worker thread connected now and
+        :data:`QUEUED_AHEAD` (None while no worker is connected)."""
+        threads = int(sum(self.client.nthreads().values()))
+        return threads + QUEUED_AHEAD if threads > 0 else None
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
         return self._executor.submit(fn, *args, **kwargs)
@@ -432,6 +426,5 @@ __all__ = [
     "make_executor",
     "open_execution",
     "open_executor",
-    "parallel_slots",
     "safe_start_method",
 ]

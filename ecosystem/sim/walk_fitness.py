@@ -25,7 +25,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ecosystem.sim.errors import SimError
 
@@ -55,6 +54,8 @@ class WalkSettings:
 def tilt_angles(orientations_xyzw: np.ndarray) -> np.ndarray:
     """(n, 3) forward-back tilt, left-right tilt and tilt from the vertical (rad) of base
     orientations (n, 4; x, y, z, w)."""
+    from scipy.spatial.transform import Rotation  # 0.25 s to import: only the walk fitness
+
     quats = np.asarray(orientations_xyzw, dtype=float).reshape(-1, 4)
     if len(quats) == 0:
         return np.zeros((0, 3))

@@ -18,10 +18,10 @@ from ecosystem.life.parallel_lives import (
     ParallelLives,
     PartResult,
     next_pause,
-    part_evaluations,
     passes_store_point,
+    slots_of,
 )
-from ecosystem.runs.executors import QUEUED_AHEAD, RetryingProcessPool, parallel_slots
+from ecosystem.runs.executors import QUEUED_AHEAD, RetryingProcessPool
 from genome.body_encoding import any_body_to_json
 
 BODIES = {1: "snake", 2: "gecko", 3: "[not a body]"}
@@ -105,15 +105,20 @@ def _lives(parts: _Parts, *, slots: int | None, store_every: int = 0,
     return rows, stored
 
 
-def test_parts_stop_at_multiples_of_the_part_or_the_store_interval() -> None:
-    assert part_evaluations(12) == 3 and part_evaluations(2) == 1 and part_evaluations(13) == 4
+def _pauses(budget: int, store_every: int) -> list[int]:
     pauses, done = [], 0
-    while (pause := next_pause(done, budget=12, part=3, store_every=5)) is not None:
+    while (pause := next_pause(done, budget=budget, store_every=store_every)) is not None:
         pauses.append(pause)
         done = pause
-    assert pauses == [3, 5, 6, 9, 10]
-    assert next_pause(0, budget=12, part=3, store_every=0) == 3
-    assert next_pause(10, budget=12, part=12, store_every=25) is None
+    return pauses
+
+
+def test_parts_do_half_of_what_is_left_or_stop_at_a_multiple_of_the_store_interval() -> None:
+    assert _pauses(12, 0) == [6, 9, 11]
+    assert _pauses(12, 25) == [6, 9, 11]
+    assert _pauses(12, 5) == [5, 9, 10, 11]
+    assert _pauses(100, 25) == [25, 50, 75, 88, 94, 97, 99]
+    assert _pauses(1, 0) == [] and _pauses(2, 0) == [1]
     assert [passes_store_point(a, b, 5) for a, b in [(3, 5), (5, 6), (6, 9), (9, 10)]] == [
         True, False, False, True]
     assert not passes_store_point(0, 12, 0)
@@ -123,10 +128,10 @@ def test_unstarted_lives_go_costliest_first_then_the_most_work_left() -> None:
     with ThreadPoolExecutor(max_workers=1) as pool:
         parts = _Parts(pool)
         rows, _ = _lives(parts, slots=1)
-    # parts of 2 evaluations; then work left = evaluations left x seconds per evaluation,
-    # ties to the costlier body: gecko 18 s, 12 s, then 6 s against snake's 6 s (snake), ...
-    assert parts.started == [(1, 0), (2, 0), (3, 0), (2, 2), (2, 4), (1, 2), (2, 6), (1, 4),
-                             (3, 2), (1, 6), (3, 4), (3, 6)]
+    # parts end at 4, 6, 7, 8; then work left = evaluations left x seconds per evaluation,
+    # ties to the costlier body: gecko 12 s, then 6 s against snake's 4 s, ...
+    assert parts.started == [(1, 0), (2, 0), (3, 0), (2, 4), (2, 6), (1, 4), (2, 7), (1, 6),
+                             (3, 4), (1, 7), (3, 6), (3, 7)]
     assert sorted(row.id for row in rows) == [1, 2, 3]
 
 
@@ -138,13 +143,13 @@ def test_at_most_the_slots_run_and_every_life_ends_once(slots: int | None) -> No
     assert parts.most_in_flight <= (slots or len(BODIES))
     assert sorted(row.id for row in rows) == [1, 2, 3]
     assert all(row.evaluations == BUDGET for row in rows)
-    assert len(parts.started) == 3 * (BUDGET // part_evaluations(BUDGET))
+    assert len(parts.started) == 3 * 4  # parts end at 4, 6, 7 and 8
 
 
 def test_checkpoints_are_stored_only_past_a_multiple_of_the_interval() -> None:
     with ThreadPoolExecutor(max_workers=2) as pool:
         _, stored = _lives(_Parts(pool), slots=2, store_every=3)
-    # parts stop at 2, 3, 4, 6; the store gets those past 3 and 6 (8 is the end: a row)
+    # parts stop at 3, 6, 7; the store gets those at 3 and 6 (8 is the end: a row)
     assert sorted(stored) == [(i, e) for i in (1, 2, 3) for e in (3, 6)]
 
 
@@ -178,8 +183,8 @@ def test_a_failing_part_raises_and_cancels_the_parts_not_started() -> None:
 def test_slots_are_the_pool_workers_and_one_queued() -> None:
     pool = RetryingProcessPool(3)
     try:
-        assert parallel_slots(pool) == 3 + QUEUED_AHEAD
+        assert slots_of(pool) == 3 + QUEUED_AHEAD
     finally:
         pool.shutdown()
     with ThreadPoolExecutor(max_workers=2) as threads:
-        assert parallel_slots(threads) is None
+        assert slots_of(threads) is None
