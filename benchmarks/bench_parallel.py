@@ -9,8 +9,9 @@ Two workloads, each run exactly as a user runs it (a fresh ``tol`` process per m
 * ``learn``: ``tol learn gecko --brain cpg --learner cmaes --evaluations 100 --seconds 30 --json``
   (CMA-ES asks batches of 15 candidates: the batch evaluator spreads each batch);
 * ``evolve``: ``tol evolve --run DIR --set recording.rrd=false`` (the default experiment: 36
-  lives of 12 RL PoWER episodes of 4 s; a generation's 6 lives spread over the workers,
-  costliest first; the recording, written after the run by one process, is left out).
+  lives of 12 RL PoWER episodes of 4 s; a generation's 6 lives spread over the workers in
+  parts, the most work left first; the recording, written after the run by one process, is
+  left out).
 
 Each with ``--workers 1``, ``--workers 2`` and ``--executor dask --workers 4`` (a Dask
 ``LocalCluster`` of 4 single-threaded workers: on a 2-core machine it shows the Dask path and
@@ -23,8 +24,9 @@ machine's speed hits them alike. Reported per setting (medians over rounds):
 * the CPU seconds per evaluation of the command and all its processes (read from ``/proc`` every
   0.1 s while it runs): what the parallel settings add in work;
 * the 2-worker *ceiling* of each workload: the speed-up its barriers leave when communication
-  and start-up cost nothing (CMA-ES's batches of 15 on 2 workers; the best split of each
-  generation's lives, timed in the 1-worker runs);
+  and start-up cost nothing (CMA-ES's batches of 15 on 2 workers; for evolve, half of each
+  generation's lives or its longest life, timed in the 1-worker runs; and, for comparison,
+  what whole lives started longest first would leave);
 * the machine's own limit, measured at the start of every round (``bench_cores.py``): raw
   PyBullet stepping of the gecko in 2 processes against 1. On a virtual machine whose cores
   share their host with others this varies from round to round; the project's speed-up can
@@ -81,9 +83,9 @@ class Measurement:
     """The speed-up 2 workers could reach on this work with free communication and start-up:
     what its barriers leave (see :func:`learn_ceiling` and :func:`evolve_ceiling`)."""
     ceiling_2_longest_first: float | None = None
-    """The same when each barrier's tasks start longest first, each on the first free worker
-    (what a scheduler reaches that knows the tasks' times but not the best split; for learn,
-    whose episodes take alike, the same as ``ceiling_2``; None in files of older runs)."""
+    """For evolve, what whole lives started longest first, each on the first free worker, would
+    leave (:func:`evolve_whole_lives_ceiling`); for learn, whose episodes take alike, the same as
+    ``ceiling_2``; None in files of older runs."""
 
 
 TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
@@ -160,22 +162,22 @@ def learn_ceiling(evaluations: int) -> float:
 
 
 def evolve_ceiling(lives: list[tuple[int, float]]) -> float:
-    """A generation is a barrier: its lives (``(generation, wall_s)`` of each) on 2 workers take
-    at least the best split of them into two sets (found exhaustively); the ceiling is the sum
-    of the lives over the sum of those makespans."""
+    """A generation is a barrier: its lives (``(generation, wall_s)`` of each) run in parts
+    that any worker may take, but each life's parts one after the other, so on 2 workers a
+    generation takes at least half its lives' sum and at least its longest life; the ceiling is
+    the sum of the lives over the sum of those makespans."""
     total = makespans = 0.0
     for _, group in itertools.groupby(lives, key=lambda life: life[0]):
         walls = [wall for _, wall in group]
         total += sum(walls)
-        makespans += min(max(sum(w for i, w in enumerate(walls) if mask >> i & 1),
-                             sum(w for i, w in enumerate(walls) if not mask >> i & 1))
-                         for mask in range(1 << len(walls)))
+        makespans += max(sum(walls) / 2, max(walls))
     return total / makespans
 
 
-def evolve_longest_first_ceiling(lives: list[tuple[int, float]]) -> float:
-    """:func:`evolve_ceiling` when each generation's lives start longest first, each on the
-    worker that is free first (list scheduling), instead of in the best split."""
+def evolve_whole_lives_ceiling(lives: list[tuple[int, float]]) -> float:
+    """What whole lives (one task each) leave when each generation's start longest first, each
+    on the worker that is free first (list scheduling): the limit of the scheduling before
+    lives ran in parts, for comparison."""
     total = makespans = 0.0
     for _, group in itertools.groupby(lives, key=lambda life: life[0]):
         loads = [0.0, 0.0]
@@ -202,7 +204,7 @@ def run_evolve(setting: list[str], scratch: Path) -> Measurement:
                        evaluations=sum(int(r[1]) for r in rows), run_s=run_s, cpu_s=cpu,
                        fingerprint=json.dumps([[r[0], r[2], r[3]] for r in rows]),
                        ceiling_2=evolve_ceiling(lives := [(int(r[4]), float(r[5])) for r in rows]),
-                       ceiling_2_longest_first=evolve_longest_first_ceiling(lives))
+                       ceiling_2_longest_first=evolve_whole_lives_ceiling(lives))
 
 
 RUNNERS = {"learn": run_learn, "evolve": run_evolve}
@@ -307,7 +309,7 @@ def markdown(rows: list[dict[str, Any]], load: float) -> str:
     in_order = {r["workload"]: r["ceiling_2_workers_longest_first"] for r in rows
                 if r.get("ceiling_2_workers_longest_first") is not None}
     if in_order:
-        lines += ["... with each barrier's tasks started longest first: " + ", ".join(
+        lines += ["... with whole lives started longest first (evolve): " + ", ".join(
             f"{workload} {value:.3f}x" for workload, value in in_order.items())]
     return "\n".join(lines)
 

@@ -23,10 +23,10 @@ stored individuals. So :func:`evolve` simply walks the run from the start: indiv
 the store are taken from it (their stored genome is checked against the re-conceived one), the
 others live and are committed one by one as they finish. A run killed at any moment and started
 again therefore loses nothing, duplicates nothing, and ends exactly where an uninterrupted run
-ends. Infancies resume in their middle: every ``execution.infancy_checkpoint_every`` evaluations
-a life stops at a checkpoint, the main process stores it (:mod:`ecosystem.life.life_checkpoint`)
-and lets it go on, and a resumed run starts each unfinished life from its stored checkpoint
-(checked to be the same genotype).
+ends. Infancies resume in their middle: when it passes a multiple of
+``execution.infancy_checkpoint_every`` evaluations a life stops at a checkpoint, the main
+process stores it (:mod:`ecosystem.life.life_checkpoint`) and lets it go on, and a resumed run
+starts each unfinished life from its stored checkpoint (checked to be the same genotype).
 
 **Parallelism.** Generational runs let all children of a generation live in parallel, each life
 in parts of about a quarter of its infancy that run in whichever worker is free, the life with
@@ -307,11 +307,12 @@ class _Session:
                                     pause_at=pause_at)
 
     def pause_at(self, resume: LifeCheckpoint | None) -> int | None:
-        """Where the next part of a life stops (None: it runs to its end)."""
+        """Where the next part of a life lived here stops: the next multiple of
+        ``execution.infancy_checkpoint_every`` (None: it runs to its end)."""
         every = self.config.execution.infancy_checkpoint_every
         if every == 0:
             return None
-        return (resume.evaluations if resume is not None else 0) + every
+        return ((resume.evaluations if resume is not None else 0) // every + 1) * every
 
     def keep_checkpoint(self, checkpoint: LifeCheckpoint) -> None:
         """Store the checkpoint of a life's finished part (replacing its previous one)."""
