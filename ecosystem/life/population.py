@@ -29,10 +29,10 @@ process stores it (:mod:`ecosystem.life.life_checkpoint`) and lets it go on, and
 starts each unfinished life from its stored checkpoint (checked to be the same genotype).
 
 **Parallelism.** Generational runs let all children of a generation live in parallel, each life
-in parts of about a quarter of its infancy that run in whichever worker is free, the life with
-the most work left first (:mod:`ecosystem.life.parallel_lives`; each part runs its episodes in
-its worker). Steady-state runs have one birth at a time; the child's infancy runs in the main
-process and its learner batches go through the executor.
+in parts (each half of the evaluations it has left) that run in whichever worker is free, the
+life with the most work left first (:mod:`ecosystem.life.parallel_lives`; each part runs its
+episodes in its worker). Steady-state runs have one birth at a time; the child's infancy runs
+in the main process and its learner batches go through the executor.
 """
 
 from __future__ import annotations
