@@ -66,15 +66,20 @@ def expected_cost(conception: Conception) -> tuple[int, int]:
     return (len(plan.active_joints), len(plan.modules))
 
 
+def next_store_point(done: int, store_every: int) -> int | None:
+    """The first multiple of ``store_every`` after ``done`` evaluations (None: 0, never)."""
+    return (done // store_every + 1) * store_every if store_every > 0 else None
+
+
 def next_pause(done: int, *, budget: int, store_every: int) -> int | None:
     """Where the part of a life that has ``done`` of its ``budget`` evaluations stops: after
     half of those left (rounded up; 12 go as 6, 3, 2, 1), or at the next multiple of
     ``store_every`` (0: none) if that comes first; None at the budget. A part ends at its
     learner's first checkpoint at or after this (a batch is never cut)."""
-    stops = [done + math.ceil((budget - done) / 2)]
-    if store_every > 0:
-        stops.append((done // store_every + 1) * store_every)
-    pause = min(stops)
+    pause = done + math.ceil((budget - done) / 2)
+    store_point = next_store_point(done, store_every)
+    if store_point is not None:
+        pause = min(pause, store_point)
     return None if pause >= budget else pause
 
 
@@ -102,7 +107,7 @@ class _Life:
 
     def work_left_s(self, budget: int) -> float:
         """Expected seconds of work left (infinite before its first part: it has all of it)."""
-        if self.resume is None or self.resume.evaluations == 0:
+        if self.resume is None:
             return math.inf
         return (budget - self.done) * self.resume.wall_s / self.resume.evaluations
 
@@ -175,6 +180,7 @@ __all__ = [
     "SubmitPart",
     "expected_cost",
     "next_pause",
+    "next_store_point",
     "passes_store_point",
     "slots_of",
 ]

@@ -50,7 +50,7 @@ from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
-from ecosystem.life.parallel_lives import ParallelLives, slots_of
+from ecosystem.life.parallel_lives import ParallelLives, next_store_point, slots_of
 
 Signature = Callable[[IndividualRow], frozenset[str]]
 """A set describing an individual's body, for the diversity measure."""
@@ -309,10 +309,8 @@ class _Session:
     def pause_at(self, resume: LifeCheckpoint | None) -> int | None:
         """Where the next part of a life lived here stops: the next multiple of
         ``execution.infancy_checkpoint_every`` (None: it runs to its end)."""
-        every = self.config.execution.infancy_checkpoint_every
-        if every == 0:
-            return None
-        return ((resume.evaluations if resume is not None else 0) // every + 1) * every
+        return next_store_point(resume.evaluations if resume is not None else 0,
+                                self.config.execution.infancy_checkpoint_every)
 
     def keep_checkpoint(self, checkpoint: LifeCheckpoint) -> None:
         """Store the checkpoint of a life's finished part (replacing its previous one)."""

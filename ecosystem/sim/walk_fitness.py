@@ -54,7 +54,7 @@ class WalkSettings:
 def tilt_angles(orientations_xyzw: np.ndarray) -> np.ndarray:
     """(n, 3) forward-back tilt, left-right tilt and tilt from the vertical (rad) of base
     orientations (n, 4; x, y, z, w)."""
-    from scipy.spatial.transform import Rotation  # 0.25 s to import: only the walk fitness
+    from scipy.spatial.transform import Rotation  # 0.25 s: not at the import of the CLI parser
 
     quats = np.asarray(orientations_xyzw, dtype=float).reshape(-1, 4)
     if len(quats) == 0:
