@@ -12,6 +12,7 @@ exception is a bug and keeps its traceback.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import sys
 from collections.abc import Sequence
@@ -138,5 +139,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     return code
 
 
+def entry() -> NoReturn:
+    """The ``tol`` program: :func:`main` on the command line, then the process exits with its
+    code.
+
+    Before the interpreter shuts down, the objects still alive are frozen out of the cyclic
+    garbage collector: the interpreter's final collections would traverse the 140,000 objects
+    of numpy, scipy, cma and matplotlib's modules, about 0.3 s of every command at the end
+    (``benchmarks/bench_startup.py``). Nothing is lost: the command has closed its stores and
+    recordings, flushed its output and run its ``finally`` blocks, and ``atexit`` handlers
+    still run. Only :func:`main`'s callers in a longer-lived process (tests, notebooks) keep
+    their collector as it is."""
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    gc.freeze()
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

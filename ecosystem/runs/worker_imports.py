@@ -8,11 +8,16 @@ after a preload. Only worker processes and the fork server import it. While it i
 BLAS thread variables (:data:`~ecosystem.runs.worker_start.BLAS_THREAD_VARIABLES`) are 1, so
 numpy's and scipy's BLAS load with one thread (the variables are restored after), and Ctrl-C is
 ignored: the interrupt is the command's to handle, and a fork server that dies of it mid-import
-would print a traceback.
+would print a traceback. After the imports every object alive is frozen out of the cyclic
+garbage collector (``gc.freeze``): the workers forked from the server inherit the modules
+without their collector ever traversing them (nor writing to their shared pages), and the
+server's own exit, which the command's output waits for (the server holds its stdout and
+stderr), skips the final collections of those objects (0.2-0.5 s).
 """
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import signal
@@ -56,6 +61,7 @@ def _import_worker_modules() -> None:
         from ecosystem.sim.pybullet_quiet import import_pybullet
 
         import_pybullet()
+    gc.freeze()
 
 
 _import_worker_modules()

@@ -78,3 +78,40 @@ def test_no_early_fork_server_on_one_core(monkeypatch: pytest.MonkeyPatch) -> No
 
     monkeypatch.setattr(executors, "default_workers", lambda: 1)
     assert likely_pool(build_parser(only="evolve").parse_args(["evolve"])) is False
+
+
+def exit_state(argv: list[str]) -> tuple[int, str]:
+    """(exit code, what an ``atexit`` handler saw) of ``tol argv`` run through :func:`entry`:
+    whether the collector's objects were frozen before the interpreter's shutdown."""
+    script = (
+        "import atexit, gc, sys\n"
+        "atexit.register(lambda: print('frozen' if gc.get_freeze_count() else 'not frozen'))\n"
+        f"sys.argv = ['tol', *{argv!r}]\n"
+        "from ecosystem.cli.main import entry\n"
+        "entry()\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    return result.returncode, result.stdout.split("\n")[-2]
+
+
+def test_tol_exits_with_the_commands_code_its_objects_frozen_out_of_the_collector() -> None:
+    assert exit_state(["bodies"]) == (0, "frozen")
+    assert exit_state(["learn", "gecko", "--workers", "0"]) == (2, "frozen")
+
+
+def test_main_leaves_its_callers_collector_as_it_is() -> None:
+    import gc
+
+    from ecosystem.cli.main import main
+
+    before = gc.get_freeze_count()
+    assert main(["bodies"]) == 0
+    assert gc.get_freeze_count() == before
+
+
+def test_the_tol_script_runs_the_entry_point() -> None:
+    import tomllib
+    from pathlib import Path
+
+    project = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    assert project["project"]["scripts"]["tol"] == "ecosystem.cli.main:entry"

@@ -178,22 +178,25 @@ def test_a_library_pool_leaves_the_callers_fork_server_as_it_is() -> None:
 
 
 WORKER_IMPORTS_SCRIPT = """
-import os, sys
+import gc, os, sys
 import ecosystem.runs.worker_imports
 from threadpoolctl import threadpool_info
 print(os.environ.get("OPENBLAS_NUM_THREADS"),
-      sorted({i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}))
+      sorted({i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}),
+      "frozen" if gc.get_freeze_count() > 50_000 else "not frozen")
 """
 
 
 def test_the_worker_imports_load_numpy_with_one_blas_thread_and_leave_the_environment() -> None:
+    """... and freeze the modules' objects out of the collector (the fork server's children
+    inherit them frozen)."""
     import subprocess
     import sys
 
     environment = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
     done = subprocess.run([sys.executable, "-c", WORKER_IMPORTS_SCRIPT], capture_output=True,
                           text=True, timeout=300, check=True, env=environment)
-    assert done.stdout.split() == ["None", "[1]"]
+    assert done.stdout.strip().split(" ", 2) == ["None", "[1]", "frozen"]
 
 
 def test_dask_workers_have_one_blas_thread() -> None:
