@@ -6,8 +6,10 @@
 What is timed (median over ``--repeats``, one process, one core; wall-clock and process CPU time,
 which stays meaningful when other processes load the machine):
 
-* ``episode``: ``run_episode`` as everyone calls it (new World, build, settle, controller at
+* ``episode``: ``run_episode`` as a lone call runs it (new World, build, settle, controller at
   60 Hz, state reads, validity checks, sampling at 10 Hz).
+* ``episode, reused world``: the same in one World that every episode resets, as an infancy's
+  episodes in one process run (``ecosystem.life.batch_evaluator``): no physics client to open.
 * ``loop``: only ``Simulation.run`` (the per-step loop), after build and settle.
 * ``replay loop``: the loop with a controller that returns those precomputed targets: our loop's
   own cost without the brain's.
@@ -116,9 +118,12 @@ def time_loop(plan: Any, make_controller: Callable[[], Any], settings: EpisodeSe
     return loop
 
 
-def time_episode(plan: Any, make_controller: Callable[[], Any], settings: EpisodeSettings) -> Clock:
+def time_episode(
+    plan: Any, make_controller: Callable[[], Any], settings: EpisodeSettings,
+    world: World | None = None,
+) -> Clock:
     with Clock() as episode:
-        run_episode(plan, make_controller(), settings)
+        run_episode(plan, make_controller(), settings, world=world)
     return episode
 
 
@@ -148,10 +153,13 @@ def run(
     )
     targets = controller_targets(plan, make_controller, settings)
     rows = [row.tolist() for row in targets]
-    names = ("episode", "loop", "replay_loop", "raw", "raw_loop", "brain")
+    names = ("episode", "episode_reused_world", "loop", "replay_loop", "raw", "raw_loop", "brain")
     clocks: dict[str, list[Clock]] = {k: [] for k in names}
+    shared = World(settings.world, timestep_s=settings.timestep_s)
     for _ in range(repeats):
         clocks["episode"].append(time_episode(plan, make_controller, settings))
+        clocks["episode_reused_world"].append(
+            time_episode(plan, make_controller, settings, world=shared))
         clocks["loop"].append(time_loop(plan, make_controller, settings))
         clocks["replay_loop"].append(time_loop(plan, lambda: Replay(targets), settings))
         raw, raw_loop = time_raw(plan, rows, settings)
@@ -159,6 +167,7 @@ def run(
         clocks["raw_loop"].append(raw_loop)
         clocks["brain"].append(time_controller(make_controller, len(plan.active_joints),
                                                len(targets)))
+    shared.close()
     wall = {k: statistics.median(c.wall for c in v) for k, v in clocks.items()}
     cpu = {k: statistics.median(c.cpu for c in v) for k, v in clocks.items()}
     best = {k: min(c.cpu for c in v) for k, v in clocks.items()}
@@ -216,7 +225,9 @@ def main() -> None:
           f"(load average {result['load_average_1min']:.1f})")
     best = result["cpu_min_s"]
     print("                           wall s    cpu s  cpu min s")
-    for key, label in (("episode", "episode (run_episode)"), ("raw", "raw PyBullet episode"),
+    for key, label in (("episode", "episode (run_episode)"),
+                       ("episode_reused_world", "episode, reused world"),
+                       ("raw", "raw PyBullet episode"),
                        ("loop", "our loop only"), ("replay_loop", "our loop, replayed brain"),
                        ("raw_loop", "raw loop only"),
                        ("brain", "brain.control calls")):

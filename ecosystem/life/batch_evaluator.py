@@ -11,11 +11,13 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future, as_completed
 from dataclasses import dataclass
+from types import TracebackType
 
 from bodies.plan import BodyPlan
 from brains.base import Brain, Candidate
 from ecosystem.life.evaluation import EvaluationTask, evaluate
 from ecosystem.sim.episode import EpisodeSettings, Outcome
+from ecosystem.sim.world import World
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -38,9 +40,12 @@ class ExecutorBatchEvaluator:
     With ``executor=None`` the episodes run one after the other in this process, and so does a
     batch of one candidate (a (1+1)-ES asks one at a time): shipping it to a worker would only
     add the round trip, and the pool's processes never start for a learner that cannot use
-    them. ``progress`` is called after every finished episode. The outcome of the best episode
-    so far (first wins ties, like :func:`run_learning`) is kept in :attr:`best_outcome`; a
-    resumed infancy passes the best so far as ``best_fitness`` and ``best_outcome``.
+    them. The episodes run in this process share one :class:`~ecosystem.sim.world.World`, reset
+    for each (bit-identical to fresh worlds), which :meth:`close` (or the end of a ``with``
+    block) disconnects. ``progress`` is called after every finished episode. The outcome of the
+    best episode so far (first wins ties, like :func:`run_learning`) is kept in
+    :attr:`best_outcome`; a resumed infancy passes the best so far as ``best_fitness`` and
+    ``best_outcome``.
     """
 
     def __init__(
@@ -64,6 +69,29 @@ class ExecutorBatchEvaluator:
         self.best_fitness_seen = best_fitness
         self.best_outcome: Outcome | None = best_outcome
         self._best_outcome_fitness = best_fitness
+        self._world: World | None = None
+
+    def __enter__(self) -> ExecutorBatchEvaluator:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Disconnect the world of this process's episodes, if one was opened."""
+        if self._world is not None:
+            self._world.close()
+            self._world = None
+
+    def _own_world(self) -> World:
+        if self._world is None:
+            self._world = World(self.episode.world, timestep_s=self.episode.timestep_s)
+        return self._world
 
     def __call__(self, candidates: Sequence[Candidate]) -> list[float]:
         tasks = [
@@ -73,7 +101,7 @@ class ExecutorBatchEvaluator:
         if self.executor is None or len(tasks) == 1:
             outcomes: list[Outcome] = []
             for task in tasks:
-                outcomes.append(evaluate(task))
+                outcomes.append(evaluate(task, self._own_world()))
                 self._tick(outcomes[-1].fitness)
         else:
             futures = [self.executor.submit(evaluate, task) for task in tasks]

@@ -53,7 +53,7 @@ def learn(
     ``resume``/``checkpoint``: resuming an interrupted infancy (:mod:`ecosystem.life.learning`).
     """
     total = check_budget(evaluations)
-    evaluator = ExecutorBatchEvaluator(
+    with ExecutorBatchEvaluator(
         plan,
         brain,
         episode,
@@ -62,15 +62,15 @@ def learn(
         total=total,
         done=resume.evaluations if resume is not None else 0,
         best_fitness=resume.best_fitness if resume is not None else float("-inf"),
-    )
-    result = run_learning(
-        learner,
-        evaluator,
-        evaluations=total,
-        initial=initial,
-        resume=resume,
-        checkpoint=checkpoint,
-    )
+    ) as evaluator:
+        result = run_learning(
+            learner,
+            evaluator,
+            evaluations=total,
+            initial=initial,
+            resume=resume,
+            checkpoint=checkpoint,
+        )
     return replace(result, best_outcome=evaluator.best_outcome)
 
 
@@ -104,7 +104,7 @@ def learn_part(
     from a pause: a chain of parts gives exactly the result of one :func:`learn`, best episode
     included."""
     total = check_budget(evaluations)
-    evaluator = ExecutorBatchEvaluator(
+    with ExecutorBatchEvaluator(
         plan,
         brain,
         episode,
@@ -113,15 +113,15 @@ def learn_part(
         done=resume.evaluations if resume is not None else 0,
         best_fitness=resume.checkpoint.best_fitness if resume is not None else float("-inf"),
         best_outcome=resume.best_outcome if resume is not None else None,
-    )
-    result = learn_until(
-        learner,
-        evaluator,
-        evaluations=total,
-        pause_at=pause_at,
-        initial=initial,
-        resume=resume.checkpoint if resume is not None else None,
-    )
+    ) as evaluator:
+        result = learn_until(
+            learner,
+            evaluator,
+            evaluations=total,
+            pause_at=pause_at,
+            initial=initial,
+            resume=resume.checkpoint if resume is not None else None,
+        )
     if isinstance(result, InfancyCheckpoint):
         return InfancyPause(checkpoint=result, best_outcome=evaluator.best_outcome)
     return replace(result, best_outcome=evaluator.best_outcome)

@@ -96,3 +96,38 @@ def test_one_candidate_batches_never_start_the_pool(gecko) -> None:  # type: ign
                        executor=pool)
         assert not pool.started  # the (1+1)-ES asks one candidate at a time
     assert pooled.curve == alone.curve
+
+
+def test_an_infancys_episodes_share_one_world_closed_at_its_end(  # type: ignore[no-untyped-def]
+    gecko, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """One physics client for a whole infancy in this process, and the same curve as episodes
+    that each open a world of their own (every episode resets the shared one)."""
+    import ecosystem.life.batch_evaluator as batch_evaluator
+    from ecosystem.life.evaluation import EvaluationTask, evaluate
+    from ecosystem.sim.world import World
+
+    opened: list[World] = []
+
+    class CountedWorld(World):
+        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+            super().__init__(*args, **kwargs)
+            opened.append(self)
+
+    monkeypatch.setattr(batch_evaluator, "World", CountedWorld)
+    episode = EpisodeSettings(seconds=0.5)
+    setup = cpg_setup(gecko, "cmaes", seed=3)
+    result = learn(gecko, setup.brain, setup.learner, evaluations=20, episode=episode,
+                   initial=setup.initial, progress=lambda _: None)
+    assert len(opened) == 1 and not opened[0].is_open
+    again = cpg_setup(gecko, "cmaes", seed=3)  # the same loop, each episode in a fresh world
+    fresh = [evaluate(EvaluationTask(plan=gecko, brain=again.brain, parameters=again.initial,
+                                     episode=episode)).fitness]
+    while len(fresh) < 20:
+        batch = list(again.learner.ask())[: 20 - len(fresh)]
+        fitness = [evaluate(EvaluationTask(plan=gecko, brain=again.brain, parameters=c,
+                                           episode=episode)).fitness for c in batch]
+        fresh += fitness
+        if len(fresh) < 20:
+            again.learner.tell(batch, fitness)
+    assert list(result.curve) == fresh
