@@ -15,7 +15,7 @@ from types import TracebackType
 
 from bodies.plan import BodyPlan
 from brains.base import Brain, Candidate
-from ecosystem.life.evaluation import EvaluationTask, evaluate
+from ecosystem.life.evaluation import EvaluationTask, evaluate, evaluate_in_kept_world
 from ecosystem.sim.episode import EpisodeSettings, Outcome
 from ecosystem.sim.world import World
 
@@ -42,10 +42,11 @@ class ExecutorBatchEvaluator:
     add the round trip, and the pool's processes never start for a learner that cannot use
     them. The episodes run in this process share one :class:`~ecosystem.sim.world.World`, reset
     for each (bit-identical to fresh worlds), which :meth:`close` (or the end of a ``with``
-    block) disconnects. ``progress`` is called after every finished episode. The outcome of the
-    best episode so far (first wins ties, like :func:`run_learning`) is kept in
-    :attr:`best_outcome`; a resumed infancy passes the best so far as ``best_fitness`` and
-    ``best_outcome``.
+    block) disconnects; a worker keeps one for all its episodes
+    (:func:`~ecosystem.life.evaluation.evaluate_in_kept_world`). ``progress`` is called after
+    every finished episode. The outcome of the best episode so far (first wins ties, like
+    :func:`run_learning`) is kept in :attr:`best_outcome`; a resumed infancy passes the best so
+    far as ``best_fitness`` and ``best_outcome``.
     """
 
     def __init__(
@@ -104,7 +105,7 @@ class ExecutorBatchEvaluator:
                 outcomes.append(evaluate(task, self._own_world()))
                 self._tick(outcomes[-1].fitness)
         else:
-            futures = [self.executor.submit(evaluate, task) for task in tasks]
+            futures = [self.executor.submit(evaluate_in_kept_world, task) for task in tasks]
             outcomes = self._collect(futures)
         self._keep_best(outcomes)
         return [float(o.fitness) for o in outcomes]

@@ -3,15 +3,19 @@
 An :class:`EvaluationTask` holds everything an episode needs (body plan, brain, candidate
 parameters, episode settings) as plain values, so any executor (a local process pool, Dask) can
 ship it to a worker; :func:`evaluate` is a top-level function, importable by name in the worker.
-Nothing is cached between tasks, so a result never depends on which worker ran it or on what it
-ran before. A caller that runs several tasks one after the other may hand them one
-:class:`~ecosystem.sim.world.World`, which every episode resets: the results are bit-identical
-to fresh worlds, and the episodes skip opening a physics client (``pybullet.connect``, 15-35 ms,
-a tenth of a default evolution episode; ``resetSimulation`` takes 2 ms).
+
+A result never depends on which worker ran it or on what it ran before. Episodes run one after
+the other may share one :class:`~ecosystem.sim.world.World`, which every episode resets: the
+results are bit-identical to fresh worlds, and the episodes skip opening a physics client
+(``pybullet.connect``, 15-35 ms, a tenth of a default evolution episode, against 2 ms for
+``resetSimulation``). A caller hands :func:`evaluate` its World; workers run
+:func:`evaluate_in_kept_world`, which keeps one World per thread of the worker process for its
+next task (the only thing a worker keeps between tasks).
 """
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 from bodies.plan import BodyPlan
@@ -44,4 +48,18 @@ def evaluate(task: EvaluationTask, world: World | None = None) -> Outcome:
     return run_episode(task.plan, controller, task.episode, world=world)
 
 
-__all__ = ["EvaluationTask", "evaluate", "make_controller"]
+_KEPT = threading.local()
+"""Per thread of a worker process: ``world``, the World of its last episode."""
+
+
+def evaluate_in_kept_world(task: EvaluationTask) -> Outcome:
+    """:func:`evaluate` in this thread's kept World (opened at its first task, reset by every
+    episode, left open for the next): what a worker process runs."""
+    world: World | None = getattr(_KEPT, "world", None)
+    if world is None or not world.is_open:
+        world = World(task.episode.world, timestep_s=task.episode.timestep_s)
+        _KEPT.world = world
+    return evaluate(task, world)
+
+
+__all__ = ["EvaluationTask", "evaluate", "evaluate_in_kept_world", "make_controller"]

@@ -42,7 +42,7 @@ def settings(inheritance: Inheritance) -> LifeSettings:
 
 
 def raising(error: Exception):  # type: ignore[no-untyped-def]
-    def evaluate(task: evaluation.EvaluationTask) -> None:
+    def evaluate(task: evaluation.EvaluationTask, world: object = None) -> None:
         raise error
 
     return evaluate
