@@ -1,7 +1,8 @@
 """Benchmark: one gecko episode with the CPG brain against raw PyBullet stepping.
 
     python benchmarks/bench_episode.py [--body gecko] [--brain cpg] [--seconds 30] [--repeats 5]
-                                       [--solver-iterations 50] [--blas-threads 1] [--json]
+                                       [--solver-iterations 50] [--blas-threads 1]
+                                       [--keep-freed-memory] [--json]
 
 What is timed (median over ``--repeats``, one process, one core; wall-clock and process CPU time,
 which stays meaningful when other processes load the machine):
@@ -22,6 +23,10 @@ which stays meaningful when other processes load the machine):
 1 (default) is how the project runs every episode (its worker processes, and commands that run
 episodes themselves, use one BLAS thread: ``ecosystem/runs/worker_start.py``); 0 leaves BLAS as
 it loads (one thread per core), as a bare ``run_episode`` call in a fresh interpreter has it.
+
+``--keep-freed-memory`` sets the allocator as ``tol``'s processes and workers have it
+(``ecosystem/sim/allocator.py``): a closed world's memory is kept for the next, so a fresh world
+no longer faults its pages in again, and most of what a reused world saves is gone.
 
 ``sim loop overhead`` = replay loop / raw loop - 1 is what our Python adds (target <= 10 %);
 with the real brain the brain's own cost comes on top (numpy calls run cache-cold between physics
@@ -209,12 +214,19 @@ def main() -> None:
     parser.add_argument("--blas-threads", type=int, default=1,
                         help="BLAS threads for the measurement (0: as loaded; default 1, as "
                         "the project runs episodes)")
+    parser.add_argument("--keep-freed-memory", action="store_true",
+                        help="keep closed worlds' memory, as tol's processes do")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
+    if args.keep_freed_memory:
+        from ecosystem.sim.allocator import keep_freed_memory
+
+        keep_freed_memory()
     limit = threadpool_limits(limits=args.blas_threads) if args.blas_threads > 0 else nullcontext()
     with limit:
         result = run(args.body, args.brain, args.seconds, args.repeats, args.solver_iterations)
     result["blas_threads"] = args.blas_threads
+    result["keep_freed_memory"] = args.keep_freed_memory
     if args.json:
         print(json.dumps(result, indent=2))
         return
