@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future, as_completed
 from dataclasses import dataclass
-from types import TracebackType
 
 from bodies.plan import BodyPlan
 from brains.base import Brain, Candidate
@@ -41,8 +40,8 @@ class ExecutorBatchEvaluator:
     batch of one candidate (a (1+1)-ES asks one at a time): shipping it to a worker would only
     add the round trip, and the pool's processes never start for a learner that cannot use
     them. The episodes run in this process share one :class:`~ecosystem.sim.world.World`, reset
-    for each (bit-identical to fresh worlds), which :meth:`close` (or the end of a ``with``
-    block) disconnects; a worker keeps one for all its episodes
+    for each (bit-identical to fresh worlds), which :meth:`close` disconnects (``with
+    contextlib.closing(evaluator)``); a worker keeps one for all its episodes
     (:func:`~ecosystem.life.evaluation.evaluate_in_kept_world`). ``progress`` is called after
     every finished episode. The outcome of the best episode so far (first wins ties, like
     :func:`run_learning`) is kept in :attr:`best_outcome`; a resumed infancy passes the best so
@@ -71,17 +70,6 @@ class ExecutorBatchEvaluator:
         self.best_outcome: Outcome | None = best_outcome
         self._best_outcome_fitness = best_fitness
         self._world: World | None = None
-
-    def __enter__(self) -> ExecutorBatchEvaluator:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        traceback: TracebackType | None,
-    ) -> None:
-        self.close()
 
     def close(self) -> None:
         """Disconnect the world of this process's episodes, if one was opened."""

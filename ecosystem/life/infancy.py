@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from concurrent.futures import Executor
+from contextlib import closing
 from dataclasses import dataclass, replace
 
 from bodies.plan import BodyPlan
@@ -53,7 +54,7 @@ def learn(
     ``resume``/``checkpoint``: resuming an interrupted infancy (:mod:`ecosystem.life.learning`).
     """
     total = check_budget(evaluations)
-    with ExecutorBatchEvaluator(
+    with closing(ExecutorBatchEvaluator(
         plan,
         brain,
         episode,
@@ -62,7 +63,7 @@ def learn(
         total=total,
         done=resume.evaluations if resume is not None else 0,
         best_fitness=resume.best_fitness if resume is not None else float("-inf"),
-    ) as evaluator:
+    )) as evaluator:
         result = run_learning(
             learner,
             evaluator,
@@ -104,7 +105,7 @@ def learn_part(
     from a pause: a chain of parts gives exactly the result of one :func:`learn`, best episode
     included."""
     total = check_budget(evaluations)
-    with ExecutorBatchEvaluator(
+    with closing(ExecutorBatchEvaluator(
         plan,
         brain,
         episode,
@@ -113,7 +114,7 @@ def learn_part(
         done=resume.evaluations if resume is not None else 0,
         best_fitness=resume.checkpoint.best_fitness if resume is not None else float("-inf"),
         best_outcome=resume.best_outcome if resume is not None else None,
-    ) as evaluator:
+    )) as evaluator:
         result = learn_until(
             learner,
             evaluator,

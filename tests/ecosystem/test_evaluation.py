@@ -28,6 +28,19 @@ def task(body: str, seed: int, seconds: float = 0.5) -> EvaluationTask:
 TASKS = [task("gecko", 1), task("spider", 2), task("snake", 3, seconds=0.7), task("gecko", 4)]
 
 
+def counted_worlds(monkeypatch: pytest.MonkeyPatch, module: object) -> list[World]:
+    """The Worlds that ``module`` opens from now on (its ``World`` replaced by a counting one)."""
+    opened: list[World] = []
+
+    class CountedWorld(World):
+        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+            super().__init__(*args, **kwargs)
+            opened.append(self)
+
+    monkeypatch.setattr(module, "World", CountedWorld)
+    return opened
+
+
 def signature(outcome):  # type: ignore[no-untyped-def]
     return outcome.fitness, outcome.reason, tuple(sorted(outcome.terms.items()))
 
@@ -46,14 +59,7 @@ def test_a_world_handed_to_the_episodes_gives_their_fresh_outcomes(fresh) -> Non
 def test_a_thread_keeps_one_world_for_its_tasks_with_their_fresh_outcomes(  # type: ignore[no-untyped-def]
     fresh, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    opened: list[World] = []
-
-    class CountedWorld(World):
-        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-            super().__init__(*args, **kwargs)
-            opened.append(self)
-
-    monkeypatch.setattr(evaluation, "World", CountedWorld)
+    opened = counted_worlds(monkeypatch, evaluation)
     found: list[object] = []
     thread = threading.Thread(target=lambda: found.extend(
         signature(evaluate_in_kept_world(t)) for t in TASKS))

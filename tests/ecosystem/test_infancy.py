@@ -105,16 +105,9 @@ def test_an_infancys_episodes_share_one_world_closed_at_its_end(  # type: ignore
     that each open a world of their own (every episode resets the shared one)."""
     import ecosystem.life.batch_evaluator as batch_evaluator
     from ecosystem.life.evaluation import EvaluationTask, evaluate
-    from ecosystem.sim.world import World
+    from tests.ecosystem.test_evaluation import counted_worlds
 
-    opened: list[World] = []
-
-    class CountedWorld(World):
-        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
-            super().__init__(*args, **kwargs)
-            opened.append(self)
-
-    monkeypatch.setattr(batch_evaluator, "World", CountedWorld)
+    opened = counted_worlds(monkeypatch, batch_evaluator)
     episode = EpisodeSettings(seconds=0.5)
     setup = cpg_setup(gecko, "cmaes", seed=3)
     result = learn(gecko, setup.brain, setup.learner, evaluations=20, episode=episode,
