@@ -145,11 +145,11 @@ def entry() -> NoReturn:
 
     Before the interpreter shuts down, the objects still alive are frozen out of the cyclic
     garbage collector: the interpreter's final collections would traverse the 140,000 objects
-    of numpy, scipy, cma and matplotlib's modules, about 0.3 s of every command at the end
-    (``benchmarks/bench_startup.py``). Nothing is lost: the command has closed its stores and
-    recordings, flushed its output and run its ``finally`` blocks, and ``atexit`` handlers
-    still run. Only :func:`main`'s callers in a longer-lived process (tests, notebooks) keep
-    their collector as it is."""
+    of numpy, scipy, cma and matplotlib's modules, 0.6-0.7 s of every ``tol learn`` on a host at
+    half speed (``benchmarks/bench_startup.py``). Nothing is lost: the command has closed its
+    stores and recordings, flushed its output and run its ``finally`` blocks, and ``atexit``
+    handlers still run. Only :func:`main`'s callers in a longer-lived process (tests,
+    notebooks) keep their collector as it is."""
     code = main()
     sys.stdout.flush()
     sys.stderr.flush()

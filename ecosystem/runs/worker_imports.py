@@ -12,7 +12,8 @@ would print a traceback. After the imports every object alive is frozen out of t
 garbage collector (``gc.freeze``): the workers forked from the server inherit the modules
 without their collector ever traversing them (nor writing to their shared pages), and the
 server's own exit, which the command's output waits for (the server holds its stdout and
-stderr), skips the final collections of those objects (0.2-0.5 s).
+stderr), skips the final collections of those objects (the output closed 0.36 s after the
+command's exit, now 0.07 s: ``benchmarks/bench_startup.py``, on a host at half speed).
 """
 
 from __future__ import annotations
