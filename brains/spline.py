@@ -21,13 +21,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from brains.base import Brain, BrainError, Resampler, Sensors, check_parameters
 from brains.direct import DirectBrain
 from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
+
+if TYPE_CHECKING:  # imported where a spline is built: scipy.interpolate (with scipy.optimize)
+    from scipy.interpolate import CubicSpline  # is 0.2 s of a command's start-up otherwise
 
 INITIAL_NOISE_SIGMA = 0.1
 
@@ -37,6 +40,8 @@ def cyclic_splines(values: np.ndarray) -> CubicSpline:
 
     The result maps cycle positions in [0, 1] to arrays of J values.
     """
+    from scipy.interpolate import CubicSpline
+
     points = np.asarray(values, dtype=float)
     closed = np.concatenate([points, points[:, :1]], axis=1)
     knots = np.linspace(0.0, 1.0, closed.shape[1])

@@ -52,7 +52,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import minimize
 
 from learners.base import LearnerError, register
 from learners.common import VectorLearner, parse_options, require
@@ -235,6 +234,8 @@ class _Surface:
         return grad
 
     def argmax(self, starts: list[np.ndarray]) -> np.ndarray:
+        from scipy.optimize import minimize  # here: 0.15 s of every learner's import otherwise
+
         bounds = [(-1.0, 1.0)] * self.n
         best_z, best_value = starts[0], -np.inf
         for start in starts:

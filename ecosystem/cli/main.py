@@ -144,11 +144,11 @@ def entry() -> NoReturn:
     code.
 
     Before the interpreter shuts down, the objects still alive are frozen out of the cyclic
-    garbage collector: the interpreter's final collections would traverse the 140,000 objects
-    of numpy, scipy, cma and matplotlib's modules, 0.6-0.7 s of every ``tol learn`` on a host at
-    half speed (``benchmarks/bench_startup.py``). Nothing is lost: the command has closed its
-    stores and recordings, flushed its output and run its ``finally`` blocks, and ``atexit``
-    handlers still run. Only :func:`main`'s callers in a longer-lived process (tests,
+    garbage collector: the interpreter's final collections would traverse every object of the
+    libraries' modules (77,000 after ``tol learn gecko --brain cpg --learner cmaes``), 0.24-0.32 s
+    of that command (``benchmarks/bench_startup.py``). Nothing is lost: the command has closed
+    its stores and recordings, flushed its output and run its ``finally`` blocks, and
+    ``atexit`` handlers still run. Only :func:`main`'s callers in a longer-lived process (tests,
     notebooks) keep their collector as it is."""
     code = main()
     sys.stdout.flush()

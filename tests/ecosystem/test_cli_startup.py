@@ -39,6 +39,13 @@ def test_a_command_imports_its_own_module_only() -> None:
     assert loaded == ["ecosystem.cli.learn"]
 
 
+def test_a_cpg_learning_with_cmaes_loads_no_module_it_does_not_use() -> None:
+    unused = ("matplotlib", "scipy.stats", "scipy.interpolate", "scipy.optimize")
+    argv = ["learn", "gecko", "--brain", "cpg", "--learner", "cmaes", "--evaluations", "2",
+            "--seconds", "0.05", "--workers", "1", "--json"]
+    assert imported_after(argv, (*unused, "cma")) == ["cma"]
+
+
 @pytest.mark.parametrize(("argv", "command"), [
     (["evolve", "--run", "R"], "evolve"),
     (["--version"], None),

@@ -1,0 +1,63 @@
+"""``learners.cmaes.import_cma``: cma without the plotting and statistics modules its package
+loads, the same CMA-ES, and those modules still importable after."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+NOT_FOR_ASK_AND_TELL = ("matplotlib", "matplotlib.pyplot", "scipy.stats")
+
+CMAES_RUN = """
+import numpy as np
+from learners import make_learner
+learner = make_learner("cmaes", x0=np.full(6, 0.3), bounds=(np.zeros(6), np.ones(6)),
+                       rng=np.random.default_rng(7))
+for _ in range(10):
+    batch = learner.ask()
+    learner.tell(batch, [-float(np.sum((x - 0.8) ** 2)) for x in batch])
+print(repr(learner.best.fitness), *learner.best.parameters.tolist())
+"""
+
+
+def run_python(script: str) -> str:
+    """The last line a fresh interpreter prints running ``script``."""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            check=True)
+    assert result.stderr == ""  # cma's warning that its plots are unavailable stays silent
+    return result.stdout.strip().split("\n")[-1]
+
+
+def test_cma_imports_without_pyplot_or_scipy_stats_which_load_after_as_usual() -> None:
+    loaded = run_python(
+        "import sys\n"
+        "from learners.cmaes import import_cma\n"
+        "cma = import_cma()\n"
+        f"print(cma.CMAEvolutionStrategy.__name__, *[n for n in {NOT_FOR_ASK_AND_TELL!r} "
+        "if n in sys.modules])\n"
+        "import matplotlib.pyplot, scipy.stats\n"
+        "print(scipy.stats.kendalltau([1, 2, 3], [1, 3, 2]).statistic, "
+        "matplotlib.pyplot.__name__)\n"
+    )
+    assert loaded.split()[1] == "matplotlib.pyplot"
+    first = run_python("from learners.cmaes import import_cma\n"
+                       "import sys\ncma = import_cma()\n"
+                       f"print(*[n for n in {NOT_FOR_ASK_AND_TELL!r} if n in sys.modules])")
+    assert first == ""
+
+
+def test_modules_already_loaded_are_left_to_cma() -> None:
+    kept = run_python(
+        "import scipy.stats\n"
+        "from learners.cmaes import import_cma\n"
+        "cma = import_cma()\n"
+        "print(cma.fitness_models._kendalltau is scipy.stats.kendalltau)\n"
+    )
+    assert kept == "True"
+
+
+def test_cmaes_runs_alike_whether_cma_was_imported_whole_or_without_them() -> None:
+    without = run_python(CMAES_RUN)
+    whole = run_python("import cma\n" + CMAES_RUN)
+    assert without == whole
+    assert float(without.split()[0]) > -0.75  # it learned: the start's fitness is -1.5
