@@ -17,8 +17,11 @@
 
 from __future__ import annotations
 
+import importlib
 import sys
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
@@ -52,22 +55,32 @@ def import_cma() -> ModuleType:
     cma's warning that its plots are then unavailable is silenced; the marks are removed after,
     so any later ``import matplotlib`` or ``import scipy.stats`` loads them as usual (another
     thread importing one of them for the first time in that moment would fail). Modules already
-    loaded are left to cma.
+    loaded are left to cma. A cma that cannot import without them is imported whole.
     """
     if "cma" in sys.modules:
         return sys.modules["cma"]
-    absent = [name for name in CMA_UNUSED_MODULES if name not in sys.modules]
+    try:
+        with _marked_absent(CMA_UNUSED_MODULES), warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="(?i)could not import matplotlib")
+            return importlib.import_module("cma")
+    except ImportError:
+        for name in [name for name in sys.modules if name.split(".")[0] == "cma"]:
+            del sys.modules[name]  # the part of cma imported before it failed
+        return importlib.import_module("cma")
+
+
+@contextmanager
+def _marked_absent(names: tuple[str, ...]) -> Iterator[None]:
+    """Inside the block, importing one of ``names`` not loaded yet raises ImportError."""
+    absent = [name for name in names if name not in sys.modules]
     for name in absent:
         sys.modules[name] = None  # type: ignore[assignment]  # the import system's "absent"
     try:
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="(?i)could not import matplotlib")
-            import cma
+        yield
     finally:
         for name in absent:
             if sys.modules.get(name, 0) is None:
                 del sys.modules[name]
-    return cma
 
 
 @dataclass(frozen=True, kw_only=True)

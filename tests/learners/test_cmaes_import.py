@@ -3,8 +3,10 @@ loads, the same CMA-ES, and those modules still importable after."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 NOT_FOR_ASK_AND_TELL = ("matplotlib", "matplotlib.pyplot", "scipy.stats")
 
@@ -20,10 +22,15 @@ print(repr(learner.best.fitness), *learner.best.parameters.tolist())
 """
 
 
-def run_python(script: str) -> str:
-    """The last line a fresh interpreter prints running ``script``."""
+def run_python(script: str, *, path_first: Path | None = None) -> str:
+    """The last line a fresh interpreter prints running ``script`` (``path_first`` ahead of the
+    module search path)."""
+    environment = dict(os.environ)
+    if path_first is not None:
+        environment["PYTHONPATH"] = os.pathsep.join(
+            [str(path_first), *filter(None, [environment.get("PYTHONPATH")])])
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                            check=True)
+                            check=True, env=environment)
     assert result.stderr == ""  # cma's warning that its plots are unavailable stays silent
     return result.stdout.strip().split("\n")[-1]
 
@@ -61,3 +68,18 @@ def test_cmaes_runs_alike_whether_cma_was_imported_whole_or_without_them() -> No
     whole = run_python("import cma\n" + CMAES_RUN)
     assert without == whole
     assert float(without.split()[0]) > -0.75  # it learned: the start's fitness is -1.5
+
+
+def test_a_cma_that_needs_them_is_imported_whole(tmp_path: Path) -> None:
+    package = tmp_path / "cma"
+    package.mkdir()
+    (package / "__init__.py").write_text("from . import part\nimport matplotlib\n")
+    (package / "part.py").write_text("VALUE = 3\n")
+    whole = run_python(
+        "import sys\n"
+        "from learners.cmaes import import_cma\n"
+        "cma = import_cma()\n"
+        "print(cma.part.VALUE, 'matplotlib' in sys.modules)\n",
+        path_first=tmp_path,
+    )
+    assert whole == "3 True"
