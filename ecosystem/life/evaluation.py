@@ -12,7 +12,7 @@ its ground: 3-6 ms (2-4 %) of a 4-s gecko episode in a process that keeps freed 
 benchmarks/bench_episode.py --seconds 4 --repeats 15 [--keep-freed-memory]``). A caller hands
 :func:`evaluate` its World; workers run :func:`evaluate_in_kept_world`, which keeps one World
 per thread of the worker process for its next task (the only thing a worker keeps between
-tasks).
+tasks; its client disconnects when the thread ends).
 """
 
 from __future__ import annotations

@@ -4,7 +4,9 @@ Every :class:`World` owns its own physics client (``pybullet.connect(pybullet.DI
 no GUI and no shared global client, so several worlds can live in one process and each call names
 its client with ``physicsClientId``. :meth:`World.reset` empties the world (``resetSimulation``)
 and sets it up again exactly as a fresh one, so a process can reuse one World for many episodes
-and get bit-identical results to fresh worlds.
+and get bit-identical results to fresh worlds. A World that is dropped without
+:meth:`World.close` (a worker thread's kept world when the thread ends) disconnects its client
+when it is garbage collected, or at the interpreter's exit.
 
 Contact model (Bullet's): the friction of a contact is the product of the two bodies' lateral
 friction coefficients. The ground has ``ground_friction`` and :mod:`ecosystem.sim.build` gives
@@ -14,6 +16,7 @@ every link of a robot :data:`BODY_FRICTION` = 1.0, so robot-ground contacts have
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from types import ModuleType, TracebackType
 from typing import Any
@@ -74,7 +77,7 @@ class World:
         if self.client < 0:
             raise RuntimeError("pybullet could not open a DIRECT client")
         self.ground_id: int = -1
-        self._closed = False
+        self._disconnect = weakref.finalize(self, _disconnect, self.pybullet, self.client)
         self._set_up()
 
     def reset(
@@ -108,15 +111,11 @@ class World:
 
     @property
     def is_open(self) -> bool:
-        return not self._closed
+        return self._disconnect.alive
 
     def close(self) -> None:
         """Disconnect the client; safe to call twice."""
-        if self._closed:
-            return
-        self._closed = True
-        if self.pybullet.isConnected(physicsClientId=self.client):
-            self.pybullet.disconnect(physicsClientId=self.client)
+        self._disconnect()
 
     def __enter__(self) -> World:
         return self
@@ -130,7 +129,7 @@ class World:
         self.close()
 
     def _check_open(self) -> None:
-        if self._closed:
+        if not self.is_open:
             raise RuntimeError("this World is closed")
 
     def _set_up(self) -> None:
@@ -156,6 +155,12 @@ class World:
             spinningFriction=0.0,
             physicsClientId=client,
         )
+
+
+def _disconnect(pybullet: ModuleType, client: int) -> None:
+    """Disconnect ``client`` if it is still connected."""
+    if pybullet.isConnected(physicsClientId=client):
+        pybullet.disconnect(physicsClientId=client)
 
 
 __all__ = ["BODY_FRICTION", "World", "WorldSettings"]

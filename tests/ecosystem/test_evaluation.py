@@ -4,6 +4,7 @@ ran in that world before."""
 
 from __future__ import annotations
 
+import gc
 import threading
 
 import numpy as np
@@ -14,6 +15,7 @@ from bodies.library import reference_plan
 from brains import make_brain
 from ecosystem.life.evaluation import EvaluationTask, evaluate, evaluate_in_kept_world
 from ecosystem.sim.episode import EpisodeSettings
+from ecosystem.sim.pybullet_quiet import import_pybullet
 from ecosystem.sim.world import World
 
 
@@ -73,3 +75,19 @@ def test_a_thread_keeps_one_world_for_its_tasks_with_their_fresh_outcomes(  # ty
     other.join()
     assert len(opened) == 2  # another thread, another world
     opened[1].close()
+
+
+def test_a_threads_kept_world_disconnects_when_the_thread_ends() -> None:
+    clients: list[int] = []
+
+    def work() -> None:
+        evaluate_in_kept_world(TASKS[0])
+        clients.append(evaluation._KEPT.world.client)
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    thread.join()
+    del thread
+    gc.collect()
+    pybullet = import_pybullet()
+    assert not pybullet.isConnected(physicsClientId=clients[0])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import subprocess
 import sys
 
@@ -49,3 +50,12 @@ def test_quiet_import_keeps_stdout_clean() -> None:
     )
     assert result.stdout == "only this 2\n"
     assert "build time" not in result.stderr
+
+
+def test_a_world_dropped_without_close_disconnects_its_client() -> None:
+    world = World()
+    pybullet, client = world.pybullet, world.client
+    assert pybullet.isConnected(physicsClientId=client)
+    del world
+    gc.collect()
+    assert not pybullet.isConnected(physicsClientId=client)
