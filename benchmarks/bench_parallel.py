@@ -31,6 +31,11 @@ machine's speed hits them alike. Reported per setting (medians over rounds):
   PyBullet stepping of the gecko in 2 processes against 1. On a virtual machine whose cores
   share their host with others this varies from round to round; the project's speed-up can
   only be judged against it.
+* *steady* rounds: before every command and after a round's last, a short probe times raw
+  stepping in 2 processes at once (``--probe-episodes`` each). A round is steady when all its
+  probes lie within ``--steady-tolerance`` (5 %) of each other: the machine's speed did not
+  change while its settings ran, so their paired speed-up is this code's, not the host's.
+  The paired speed-up over the steady rounds is reported beside that over all rounds.
 
 Results do not depend on the settings (checked: same curve / same stored individuals).
 """
@@ -86,6 +91,8 @@ class Measurement:
     """For evolve, what whole lives started longest first, each on the first free worker, would
     leave (:func:`evolve_whole_lives_ceiling`); for learn, whose episodes take alike, the same as
     ``ceiling_2``; None in files of older runs."""
+    round_index: int | None = None
+    """The round it ran in (None in files of older runs)."""
 
 
 TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")
@@ -221,33 +228,68 @@ def raw_speedup(episodes: int) -> float:
     return run_round(2, episodes, 30.0) / one
 
 
+@dataclass(kw_only=True)
+class Machine:
+    """What the benchmark measured of the machine itself, per round."""
+
+    raw_episodes: int
+    """Raw 30-s episodes per process of each round's 2-over-1 speed-up (0: not measured)."""
+    probe_episodes: int
+    """Raw 30-s episodes per process of each steadiness probe (0: no probes)."""
+    raw: list[float]
+    """Per round: raw stepping's speed-up, 2 processes over 1."""
+    probes: list[list[float]]
+    """Per round: episodes per second of 2 processes, before every command and at its end."""
+
+    def probe(self) -> list[float]:
+        """A probe's reading appended to the current round's (none without probes)."""
+        if self.probe_episodes:
+            self.probes[-1].append(run_round(2, self.probe_episodes, 30.0))
+        return self.probes[-1]
+
+
 def measure(
-    workloads: list[str], settings: list[str], rounds: int, raw: list[float], raw_episodes: int
+    workloads: list[str], settings: list[str], rounds: int, machine: Machine
 ) -> list[Measurement]:
-    """Every workload x setting, the settings alternating within each round; each round ends
-    with the machine's raw 2-process speed-up (appended to ``raw``; none if ``raw_episodes``
-    is 0)."""
+    """Every workload x setting, the settings alternating within each round; each round starts
+    with the machine's raw 2-process speed-up (unless ``machine.raw_episodes`` is 0) and probes
+    the machine's speed before every command and at the round's end."""
     results: list[Measurement] = []
     with tempfile.TemporaryDirectory(prefix="bench-parallel-") as scratch:
-        for _ in range(rounds):
-            if raw_episodes:
-                raw.append(raw_speedup(raw_episodes))
-                print(f"  raw PyBullet, 2 processes over 1: {raw[-1]:.2f}x", file=sys.stderr)
+        for index in range(rounds):
+            if machine.raw_episodes:
+                machine.raw.append(raw_speedup(machine.raw_episodes))
+                print(f"  raw PyBullet, 2 processes over 1: {machine.raw[-1]:.2f}x",
+                      file=sys.stderr)
+            machine.probes.append([])
             for workload in workloads:
                 for name in settings:
+                    machine.probe()
                     one = RUNNERS[workload](SETTINGS[name], Path(scratch))
-                    results.append(Measurement(**{**asdict(one), "setting": name}))
+                    results.append(Measurement(**{**asdict(one), "setting": name,
+                                                  "round_index": index}))
                     print(f"  {workload:6s} {name:30s} {one.wall_s:7.1f} s wall "
                           f"{one.cpu_s:7.1f} s cpu", file=sys.stderr)
+            readings = machine.probe()
+            if readings:
+                print(f"  probes, raw episodes/s of 2 processes: "
+                      f"{', '.join(f'{r:.2f}' for r in readings)}", file=sys.stderr)
     return results
 
 
-def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
+def steady_rounds(probes: list[list[float]], tolerance: float) -> set[int]:
+    """The rounds whose probes all lie within ``tolerance`` (a fraction) of each other."""
+    return {index for index, readings in enumerate(probes)
+            if readings and max(readings) <= (1.0 + tolerance) * min(readings)}
+
+
+def summarize(results: list[Measurement], steady: set[int] | None = None) -> list[dict[str, Any]]:
     """Per workload and setting: median wall and run times, evaluations per second, speed-ups
     over 1 worker (of the whole command and of the run alone; and *paired*: the median, over
     the rounds, of the whole command's speed-up within one round, which a drift of the
-    machine's speed between rounds does not touch), and the 2-worker ceiling (from the
-    1-worker runs, whose lives' times no other worker disturbs)."""
+    machine's speed between rounds does not touch; the same over the ``steady`` rounds), and
+    the 2-worker ceiling (from the 1-worker runs, whose lives' times no other worker
+    disturbs)."""
     rows: list[dict[str, Any]] = []
     for workload in dict.fromkeys(r.workload for r in results):
         mine = [r for r in results if r.workload == workload]
@@ -273,6 +315,7 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
                 "paired_speedup_over_1": statistics.median(paired := [
                     one.wall_s / other.wall_s for one, other in zip(base, runs, strict=True)]),
                 "paired_speedup_range": [min(paired), max(paired)],
+                **_steady_paired(base, runs, steady),
                 "ceiling_2_workers": statistics.median(r.ceiling_2 for r in base),
                 "ceiling_2_workers_longest_first": _median_or_none(
                     [r.ceiling_2_longest_first for r in base]),
@@ -281,6 +324,23 @@ def summarize(results: list[Measurement]) -> list[dict[str, Any]]:
                 "same_results_in_every_setting": same,
             })
     return rows
+
+
+def _steady_paired(
+    base: list[Measurement], runs: list[Measurement], steady: set[int] | None
+) -> dict[str, Any]:
+    """The paired speed-ups of the steady rounds: how many, their median and range."""
+    if steady is None:
+        return {}
+    paired = [one.wall_s / other.wall_s for one, other in zip(base, runs, strict=True)
+              if one.round_index in steady]
+    run_paired = [one.run_s / other.run_s for one, other in zip(base, runs, strict=True)
+                  if one.round_index in steady]
+    return {"steady_rounds": len(paired),
+            "steady_paired_speedup_over_1": statistics.median(paired) if paired else None,
+            "steady_paired_speedup_range": [min(paired), max(paired)] if paired else None,
+            "steady_paired_run_speedup_over_1": (statistics.median(run_paired)
+                                                 if run_paired else None)}
 
 
 def _median_or_none(values: list[float | None]) -> float | None:
@@ -311,7 +371,27 @@ def markdown(rows: list[dict[str, Any]], load: float) -> str:
     if in_order:
         lines += ["... with whole lives started longest first (evolve): " + ", ".join(
             f"{workload} {value:.3f}x" for workload, value in in_order.items())]
-    return "\n".join(lines)
+    return "\n".join(lines + _steady_lines(rows))
+
+
+def _steady_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """The paired speed-ups over the steady rounds, one line per setting after the first."""
+    lines, references = [], set()
+    for r in rows:
+        if r["workload"] not in references:  # the first setting: the reference
+            references.add(r["workload"])
+            continue
+        if r.get("steady_rounds") is None:
+            continue
+        if r["steady_paired_speedup_over_1"] is None:
+            lines.append(f"{r['workload']}, {r['setting']}: no steady round")
+            continue
+        low, high = r["steady_paired_speedup_range"]
+        lines.append(f"{r['workload']}, {r['setting']}: x 1 worker, paired over "
+                     f"{r['steady_rounds']} steady round(s): "
+                     f"{r['steady_paired_speedup_over_1']:.3f} ({low:.3f}-{high:.3f}), run "
+                     f"{r['steady_paired_run_speedup_over_1']:.3f}")
+    return ["", *lines] if lines else []
 
 
 def main() -> None:
@@ -323,27 +403,42 @@ def main() -> None:
     parser.add_argument("--raw-episodes", type=int, default=3,
                         help="raw 30-s episodes per process for the machine's own speed-up "
                         "measured in every round (0: not measured)")
+    parser.add_argument("--probe-episodes", type=int, default=2,
+                        help="raw 30-s episodes per process of each steadiness probe (0: none)")
+    parser.add_argument("--steady-tolerance", type=float, default=0.05,
+                        help="how far a steady round's probes may differ (a fraction)")
     parser.add_argument("--json", type=Path, default=None, help="write the results here")
     parser.add_argument("--summarize", type=Path, default=None, metavar="JSON",
                         help="summarize the runs of an earlier --json file again (no runs)")
     args = parser.parse_args()
-    raw: list[float] = []
+    machine = Machine(raw_episodes=args.raw_episodes, probe_episodes=args.probe_episodes,
+                      raw=[], probes=[])
     if args.summarize is not None:
         earlier = json.loads(args.summarize.read_text())  # runs in the order they ran
         results = [Measurement(**run) for run in earlier["runs"]]
-        raw = earlier["raw_2_process_speedup_per_round"]
+        machine.raw = earlier["raw_2_process_speedup_per_round"]
+        machine.probes = earlier.get("probe_episodes_per_s_per_round", [])
     else:
-        results = measure(args.workloads, args.settings, args.rounds, raw, args.raw_episodes)
-    rows = summarize(results)
+        results = measure(args.workloads, args.settings, args.rounds, machine)
+    steady = (steady_rounds(machine.probes, args.steady_tolerance)
+              if any(machine.probes) else None)
+    rows = summarize(results, steady)
     load = earlier["load_average_1min"] if args.summarize is not None else os.getloadavg()[0]
     print(markdown(rows, load))
-    if raw:
+    if machine.raw:
         print(f"\nraw PyBullet stepping, 2 processes over 1, per round: "
-              f"{', '.join(f'{x:.2f}' for x in raw)} (median {statistics.median(raw):.2f}x)")
+              f"{', '.join(f'{x:.2f}' for x in machine.raw)} "
+              f"(median {statistics.median(machine.raw):.2f}x)")
+    if steady is not None:
+        print(f"steady rounds (probes within {args.steady_tolerance:.0%}): "
+              f"{sorted(index + 1 for index in steady)} of {len(machine.probes)}")
     if args.json is not None:
-        args.json.write_text(json.dumps({"rows": rows, "runs": [asdict(r) for r in results],
-                                         "raw_2_process_speedup_per_round": raw,
-                                         "load_average_1min": load}, indent=2) + "\n")
+        args.json.write_text(json.dumps({
+            "rows": rows, "runs": [asdict(r) for r in results],
+            "raw_2_process_speedup_per_round": machine.raw,
+            "probe_episodes_per_s_per_round": machine.probes,
+            "steady_tolerance": args.steady_tolerance,
+            "load_average_1min": load}, indent=2) + "\n")
 
 
 if __name__ == "__main__":
