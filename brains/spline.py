@@ -30,7 +30,7 @@ from brains.direct import DirectBrain
 from brains.topology import BrainTopology, JointRangeMap, ParameterLayout
 
 if TYPE_CHECKING:  # imported where a spline is built: scipy.interpolate (with scipy.optimize)
-    from scipy.interpolate import CubicSpline  # is 0.2 s of a command's start-up otherwise
+    from scipy.interpolate import CubicSpline  # took 0.23 s (python -X importtime, half speed)
 
 INITIAL_NOISE_SIGMA = 0.1
 

@@ -234,7 +234,7 @@ class _Surface:
         return grad
 
     def argmax(self, starts: list[np.ndarray]) -> np.ndarray:
-        from scipy.optimize import minimize  # here: 0.15 s of every learner's import otherwise
+        from scipy.optimize import minimize  # here: 0.14 s (-X importtime) of importing learners
 
         bounds = [(-1.0, 1.0)] * self.n
         best_z, best_value = starts[0], -np.inf

@@ -77,7 +77,7 @@ class World:
         if self.client < 0:
             raise RuntimeError("pybullet could not open a DIRECT client")
         self.ground_id: int = -1
-        self._disconnect = weakref.finalize(self, _disconnect, self.pybullet, self.client)
+        self._finalizer = weakref.finalize(self, _disconnect, self.pybullet, self.client)
         self._set_up()
 
     def reset(
@@ -111,11 +111,11 @@ class World:
 
     @property
     def is_open(self) -> bool:
-        return self._disconnect.alive
+        return self._finalizer.alive
 
     def close(self) -> None:
         """Disconnect the client; safe to call twice."""
-        self._disconnect()
+        self._finalizer()
 
     def __enter__(self) -> World:
         return self
