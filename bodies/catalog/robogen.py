@@ -14,7 +14,7 @@ kilograms:
   parent's side; the servo (21.5 x 36.5 x 16.25 mm, 13 g) and the distal slot plate (1.5 x 34 x
   34 mm, 2 g, slot 0) on the moving side. The axis is the hinge's local y (horizontal at
   rotation 0, so the hinge bends up and down), 15.5 mm from the attachment face (slot thickness
-  plus RoboGen's 14 mm frame rotation offset). Range +-90 degrees (the issue's range; RoboGen's
+  plus RoboGen's 14 mm frame rotation offset). Range +-90 degrees (this catalog's range; RoboGen's
   own servos stop at +-60). Servo limits of RoboGen's hobby servo: 4 kgf cm = 0.392 N m stall
   torque, 100 rpm = 10.47 rad/s no-load speed.
 

@@ -46,7 +46,7 @@ def test_reference_bodies(name: str, family: str, modules: int, active: int) -> 
     assert REFERENCE_BODIES[name].family == family
 
 
-def test_the_issue_lists_these_bodies() -> None:
+def test_the_papers_reference_bodies_are_in_the_library() -> None:
     assert {"gecko", "spider", "snake", "yamor-i", "yamor-t", "yamor-h"} <= set(REFERENCE_BODIES)
 
 
