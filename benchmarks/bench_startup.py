@@ -8,7 +8,7 @@ several workers that time is not shared out, so it bounds the whole command's sp
 
 * ``python``: ``python -c pass``, the interpreter alone;
 * ``imports``: the modules ``tol learn`` with the CPG brain and CMA-ES needs (the simulator,
-  the learning loop, cma as :func:`learners.cmaes.import_cma` imports it), then ``os._exit``,
+  the learning loop, cma as ``tol`` imports it: :mod:`ecosystem.runs.lean_cma`), then ``os._exit``,
   so no shutdown: the floor of any learn command in Python;
 * ``learn, W workers``: ``tol learn gecko --brain cpg --learner cmaes --evaluations 2 --seconds
   0.05 --json --workers W`` as installed (:func:`ecosystem.cli.main.entry`), and the same
@@ -38,7 +38,8 @@ LEARN = ["learn", "gecko", "--brain", "cpg", "--learner", "cmaes", "--evaluation
          "--seconds", "0.05", "--json"]
 LEARN_IMPORTS = ("import os, ecosystem.life.infancy, ecosystem.life.learner_setup, "
                  "ecosystem.sim.episode, ecosystem.runs.executors; "
-                 "from learners.cmaes import import_cma; import_cma(); os._exit(0)")
+                 "from ecosystem.runs.lean_cma import keep_cma_import_lean; "
+                 "keep_cma_import_lean(); import cma; os._exit(0)")
 WITHOUT_FREEZE = "import sys; from ecosystem.cli.main import main; sys.exit(main())"
 
 

@@ -25,7 +25,6 @@ from typing import Any
 
 import numpy as np
 
-from learners.base import register
 from learners.common import CurrentPointLearner, parse_options, require
 
 NAME = "annealing"
@@ -49,7 +48,6 @@ class AnnealingOptions:
         require(0 < self.min_sigma <= self.sigma, NAME, "min_sigma must be in (0, sigma]")
 
 
-@register(NAME)
 class SimulatedAnnealing(CurrentPointLearner):
     """Metropolis search with geometric cooling of a self-scaled temperature."""
 

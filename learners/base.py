@@ -2,9 +2,9 @@
 
 Every learner:
 
-* is built by :func:`make_learner` (or the registry entry directly) from ``x0`` (initial vector),
-  ``bounds`` ((low, high) arrays of the same length as ``x0``), an ``np.random.Generator`` and
-  learner-specific keyword options;
+* is built by :func:`learners.make_learner` (from its entry in :data:`learners.REGISTRY`) from
+  ``x0`` (initial vector), ``bounds`` ((low, high) arrays of the same length as ``x0``), an
+  ``np.random.Generator`` and learner-specific keyword options;
 * ``ask()`` returns a batch (list) of candidates: float vectors inside the bounds (the NEAT
   learner returns :class:`genome.cppn.CppnGenome` objects instead);
 * ``tell(candidates, fitness)`` takes the same candidates, in order, with one fitness each
@@ -19,7 +19,7 @@ Learners never see bodies, brains or simulators.
 from __future__ import annotations
 
 import pickle
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -47,22 +47,6 @@ class Learner(Protocol):
 
     @property
     def best(self) -> Best | None: ...
-
-
-LearnerFactory = Callable[..., Learner]
-REGISTRY: dict[str, LearnerFactory] = {}
-
-
-def register(name: str) -> Callable[[LearnerFactory], LearnerFactory]:
-    """Class decorator adding a learner factory to :data:`REGISTRY` under ``name``."""
-
-    def add(factory: LearnerFactory) -> LearnerFactory:
-        if name in REGISTRY:
-            raise LearnerError(f"learner {name!r} registered twice")
-        REGISTRY[name] = factory
-        return factory
-
-    return add
 
 
 def check_bounds(x0: np.ndarray, bounds: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, ...]:

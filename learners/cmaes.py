@@ -11,76 +11,22 @@
 * Life-long use: cma's convergence tests (``tolfun``, ``tolx``, ...) are left on; when one fires
   the learner restarts a fresh CMA-ES with the initial ``sigma`` at the best point so far
   (a restart without population growth) and counts it in :attr:`CmaEsLearner.restarts`.
-* Start-up: cma is imported when a CMA-ES is made, by :func:`import_cma`, without the plotting
-  and statistics modules its package loads for other uses (:data:`CMA_UNUSED_MODULES`).
+* cma is imported when the first CMA-ES is made, so a process that makes none does not load it.
 """
 
 from __future__ import annotations
 
-import importlib
-import sys
-import warnings
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
-from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from learners.base import register
 from learners.common import VectorLearner, parse_options, require
 
-if TYPE_CHECKING:  # imported by import_cma, when a CMA-ES is made
+if TYPE_CHECKING:  # imported when the first CMA-ES is made
     import cma
 
 NAME = "cmaes"
-
-CMA_UNUSED_MODULES: tuple[str, ...] = ("matplotlib", "scipy.stats")
-"""What ``cma``'s package imports for uses other than ask and tell, kept out of its import.
-
-``import cma`` loads ``matplotlib.pyplot`` (for ``cma.s``, its interactive-shell shortcuts) and
-``scipy.stats`` (Kendall's tau for its surrogate models, ``cma.fitness_models``, which has its
-own when scipy is missing): 1.1-1.4 s of the 2.1-2.7 s that ``tol learn gecko --brain cpg
---learner cmaes`` spent outside its learning run (``benchmarks/bench_startup.py``).
-``cma.CMAEvolutionStrategy``'s ask and tell use neither; cma's plots import ``pyplot`` when
-they are called.
-"""
-
-
-def import_cma() -> ModuleType:
-    """``cma``, imported (once per process) without :data:`CMA_UNUSED_MODULES`.
-
-    While cma imports, each of those modules that is not loaded yet is marked absent, and
-    cma's warning that its plots are then unavailable is silenced; the marks are removed after,
-    so any later ``import matplotlib`` or ``import scipy.stats`` loads them as usual (another
-    thread importing one of them for the first time in that moment would fail). Modules already
-    loaded are left to cma. A cma that cannot import without them is imported whole.
-    """
-    if "cma" in sys.modules:
-        return sys.modules["cma"]
-    try:
-        with _marked_absent(CMA_UNUSED_MODULES), warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="(?i)could not import matplotlib")
-            return importlib.import_module("cma")
-    except ImportError:
-        for name in [name for name in sys.modules if name.split(".")[0] == "cma"]:
-            del sys.modules[name]  # the part of cma imported before it failed
-        return importlib.import_module("cma")
-
-
-@contextmanager
-def _marked_absent(names: tuple[str, ...]) -> Iterator[None]:
-    """Inside the block, importing one of ``names`` not loaded yet raises ImportError."""
-    absent = [name for name in names if name not in sys.modules]
-    for name in absent:
-        sys.modules[name] = None  # type: ignore[assignment]  # the import system's "absent"
-    try:
-        yield
-    finally:
-        for name in absent:
-            if sys.modules.get(name, 0) is None:
-                del sys.modules[name]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -105,7 +51,6 @@ class GeneratorNormal:
         return self.rng.standard_normal(shape)
 
 
-@register(NAME)
 class CmaEsLearner(VectorLearner):
     """CMA-ES in the unit box; one generation per ``ask``."""
 
@@ -119,6 +64,8 @@ class CmaEsLearner(VectorLearner):
         self._es = self._new_strategy(self._x0_unit)
 
     def _new_strategy(self, start: np.ndarray) -> cma.CMAEvolutionStrategy:
+        import cma
+
         settings: dict[str, Any] = {
             "bounds": [0.0, 1.0],
             "randn": GeneratorNormal(self._rng),
@@ -129,7 +76,7 @@ class CmaEsLearner(VectorLearner):
         }
         if self.options.popsize is not None:
             settings["popsize"] = self.options.popsize
-        return import_cma().CMAEvolutionStrategy(list(start), self.options.sigma, settings)
+        return cma.CMAEvolutionStrategy(list(start), self.options.sigma, settings)
 
     @property
     def popsize(self) -> int:

@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 
-from learners.base import register
 from learners.common import VectorLearner, parse_options, require, unit_gaussian_step
 
 NAME = "es"
@@ -51,7 +50,6 @@ class EsOptions:
         require(self.reevaluate_every >= 0, NAME, "reevaluate_every must be >= 0")
 
 
-@register(NAME)
 class OnePlusOneEs(VectorLearner):
     """(1+1)-ES, one offspring per ``ask``, 1/5 success rule."""
 

@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from learners.base import register
 from learners.common import CurrentPointLearner, parse_options, require
 
 NAME = "hillclimb"
@@ -32,7 +31,6 @@ class HillClimbOptions:
         require(self.neighbours >= 1, NAME, f"neighbours must be >= 1, got {self.neighbours}")
 
 
-@register(NAME)
 class HillClimber(CurrentPointLearner):
     """Stochastic hill climbing with Gaussian neighbours and strict improvement."""
 

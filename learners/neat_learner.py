@@ -40,7 +40,7 @@ import numpy as np
 
 from genome.cppn import CppnConfig, CppnGenome, crossover_cppn, mutate_cppn, random_cppn
 from genome.errors import GenomeError
-from learners.base import LearnerError, register
+from learners.base import LearnerError
 from learners.common import AskTellLearner, check_rng, parse_options, require
 
 NAME = "neat"
@@ -79,7 +79,6 @@ class Species:
     last_improved: int = 0
 
 
-@register(NAME)
 class NeatLearner(AskTellLearner):
     """Generational NEAT over CPPN genomes (see the module docstring)."""
 

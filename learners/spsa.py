@@ -45,7 +45,6 @@ from typing import Any
 
 import numpy as np
 
-from learners.base import register
 from learners.common import VectorLearner, parse_options, require
 
 NAME = "spsa"
@@ -80,7 +79,6 @@ class SpsaOptions:
                 f"c must be < 0.25 with wrap (a pair less than half a turn apart), got {self.c}")
 
 
-@register(NAME)
 class SpsaLearner(VectorLearner):
     """Two-sided SPSA with a max step; each ``ask`` is the pair ``theta +- c_k Delta_k``."""
 

@@ -53,7 +53,7 @@ from typing import Any
 
 import numpy as np
 
-from learners.base import LearnerError, register
+from learners.base import LearnerError
 from learners.common import VectorLearner, parse_options, require
 from learners.orthogonal import array_name, is_prime, orthogonal_array
 
@@ -252,7 +252,6 @@ class _Surface:
         return best_z
 
 
-@register(NAME)
 class SurrogateLearner(VectorLearner):
     """Orthogonal design -> quadratic response surface -> argmax -> gradient ascent."""
 

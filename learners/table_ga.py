@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from genome.table import TableGenome, crossover_table, mutate_table
-from learners.base import LearnerError, register
+from learners.base import LearnerError
 from learners.common import AskTellLearner, check_rng, parse_options, require
 
 NAME = "ga"
@@ -59,7 +59,6 @@ class GenerationStats:
     mean: float
 
 
-@register(NAME)
 class TableGA(AskTellLearner):
     """Elitist GA with single-site crossover among the best K (see the module doc)."""
 

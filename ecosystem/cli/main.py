@@ -104,9 +104,11 @@ def _prepare_process(args: argparse.Namespace) -> None:
     memory of closed worlds (:mod:`ecosystem.sim.allocator`), and a command that will most
     likely make a worker pool starts the pool's fork server now, whose imports then run beside
     the command's own (:func:`ecosystem.runs.worker_start.start_fork_server_early`)."""
+    from ecosystem.runs.lean_cma import keep_cma_import_lean
     from ecosystem.sim.allocator import keep_freed_memory
 
     keep_freed_memory()
+    keep_cma_import_lean()
     if likely_pool(args):
         from ecosystem.runs.worker_start import start_fork_server_early
 

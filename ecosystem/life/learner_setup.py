@@ -31,7 +31,7 @@ from brains.base import Brain, Candidate, Resampler
 from ecosystem.experiment.config import EvolveConfig, OptionValue
 from learners import learner_genome_kind, make_learner
 from learners.base import Learner
-from learners.power import Growth
+from learners.growth import Growth
 
 GROWING_LEARNERS = ("power", "power-es")
 """Learners that can grow a spline brain's control points (``growth`` option)."""

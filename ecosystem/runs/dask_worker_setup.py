@@ -16,9 +16,11 @@ class SimulatingWorker(WorkerPlugin):
     name = "triangle-of-life-simulating-worker"
 
     def setup(self, worker: Any) -> None:
+        from ecosystem.runs.lean_cma import keep_cma_import_lean
         from ecosystem.sim.allocator import keep_freed_memory
 
         keep_freed_memory()
+        keep_cma_import_lean()
 
 
 __all__ = ["SimulatingWorker"]

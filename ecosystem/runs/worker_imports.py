@@ -26,6 +26,7 @@ import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
+from ecosystem.runs.lean_cma import keep_cma_import_lean
 from ecosystem.runs.worker_start import BLAS_THREAD_VARIABLES, WORKER_MODULES
 
 
@@ -56,6 +57,7 @@ def _interrupts_ignored() -> Iterator[None]:
 
 
 def _import_worker_modules() -> None:
+    keep_cma_import_lean()
     with _interrupts_ignored(), _one_blas_thread_environment():
         for module in WORKER_MODULES:
             importlib.import_module(module)

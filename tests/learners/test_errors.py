@@ -41,7 +41,7 @@ def test_unknown_option_is_named(name):
         ("spsa", {"c": 0.0}, "c must be in"),
         ("spsa", {"epsilon": -1.0}, "epsilon must be > 0"),
         ("power", {"sigma_decay": 1.5}, "sigma_decay must be in"),
-        ("power", {"growth": 3}, "growth must be a learners.power.Growth"),
+        ("power", {"growth": 3}, "growth must be a learners.growth.Growth"),
         ("power-es", {"ranking_size": 1}, "ranking_size must be >= 2"),
         ("es", {"sigma": 0.0}, "sigma must be > 0"),
         ("annealing", {"cooling": 0.0}, "cooling must be in"),

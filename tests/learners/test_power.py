@@ -9,7 +9,8 @@ import pytest
 
 from learners import make_learner
 from learners.base import LearnerError
-from learners.power import Growth, power_weights
+from learners.growth import Growth
+from learners.policy_ranking import power_weights
 
 
 def unit(name, x0, **options):

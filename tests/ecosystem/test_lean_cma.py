@@ -1,5 +1,5 @@
-"""``learners.cmaes.import_cma``: cma without the plotting and statistics modules its package
-loads, the same CMA-ES, and those modules still importable after."""
+"""``ecosystem.runs.lean_cma``: cma imported without the plotting and statistics modules its
+package loads, the same CMA-ES, and those modules still importable after."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 
 NOT_FOR_ASK_AND_TELL = ("matplotlib", "matplotlib.pyplot", "scipy.stats")
+
+LEAN = "from ecosystem.runs.lean_cma import keep_cma_import_lean\nkeep_cma_import_lean()\n"
 
 CMAES_RUN = """
 import numpy as np
@@ -38,8 +40,7 @@ def run_python(script: str, *, path_first: Path | None = None) -> str:
 def test_cma_imports_without_pyplot_or_scipy_stats_which_load_after_as_usual() -> None:
     loaded = run_python(
         "import sys\n"
-        "from learners.cmaes import import_cma\n"
-        "cma = import_cma()\n"
+        f"{LEAN}import cma\n"
         f"print(cma.CMAEvolutionStrategy.__name__, *[n for n in {NOT_FOR_ASK_AND_TELL!r} "
         "if n in sys.modules])\n"
         "import matplotlib.pyplot, scipy.stats\n"
@@ -47,8 +48,7 @@ def test_cma_imports_without_pyplot_or_scipy_stats_which_load_after_as_usual() -
         "matplotlib.pyplot.__name__)\n"
     )
     assert loaded.split()[1] == "matplotlib.pyplot"
-    first = run_python("from learners.cmaes import import_cma\n"
-                       "import sys\ncma = import_cma()\n"
+    first = run_python(f"{LEAN}import sys\nimport cma\n"
                        f"print(*[n for n in {NOT_FOR_ASK_AND_TELL!r} if n in sys.modules])")
     assert first == ""
 
@@ -56,16 +56,15 @@ def test_cma_imports_without_pyplot_or_scipy_stats_which_load_after_as_usual() -
 def test_modules_already_loaded_are_left_to_cma() -> None:
     kept = run_python(
         "import scipy.stats\n"
-        "from learners.cmaes import import_cma\n"
-        "cma = import_cma()\n"
+        f"{LEAN}import cma\n"
         "print(cma.fitness_models._kendalltau is scipy.stats.kendalltau)\n"
     )
     assert kept == "True"
 
 
 def test_cmaes_runs_alike_whether_cma_was_imported_whole_or_without_them() -> None:
-    without = run_python(CMAES_RUN)
-    whole = run_python("import cma\n" + CMAES_RUN)
+    without = run_python(LEAN + CMAES_RUN)
+    whole = run_python(CMAES_RUN)
     assert without == whole
     assert float(without.split()[0]) > -0.75  # it learned: the start's fitness is -1.5
 
@@ -77,9 +76,20 @@ def test_a_cma_that_needs_them_is_imported_whole(tmp_path: Path) -> None:
     (package / "part.py").write_text("VALUE = 3\n")
     whole = run_python(
         "import sys\n"
-        "from learners.cmaes import import_cma\n"
-        "cma = import_cma()\n"
+        f"{LEAN}import cma\n"
         "print(cma.part.VALUE, 'matplotlib' in sys.modules)\n",
         path_first=tmp_path,
     )
     assert whole == "3 True"
+
+
+def test_the_setting_is_made_once_per_process() -> None:
+    finders = run_python(f"{LEAN}{LEAN}import sys\n"
+                         "print(sum(type(f).__name__ == '_LeanCmaFinder' for f in sys.meta_path))")
+    assert finders == "1"
+
+
+def test_worker_processes_import_cma_lean() -> None:
+    loaded = run_python("import sys\nimport ecosystem.runs.worker_imports\nimport cma\n"
+                        f"print('cma', *[n for n in {NOT_FOR_ASK_AND_TELL!r} if n in sys.modules])")
+    assert loaded == "cma"
