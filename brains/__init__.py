@@ -1,8 +1,8 @@
 """Brains: controllers for any body plan, and the CPPN/HyperNEAT mapping onto them.
 
-``make_brain(name, plan, **options)`` builds the brain ``name`` for a body, a
-:class:`brains.base.Brain` (the one interface of every brain: its genome, its controllers, what
-a learner starts from):
+``make_brain(name, plan, **options)`` builds the brain ``name`` for a body from its entry in
+:data:`BRAINS` (:mod:`brains.registry`), a :class:`brains.base.Brain` (the one interface of
+every brain: its genome, its controllers, what a learner starts from):
 
 ==============  ===========================================  =================================
 name            spec                                         options (see each module's doc)
@@ -30,9 +30,10 @@ engine``        WalkingEngineSpec` (the biped only)          double_support, swa
                                                              crouch_s, start_steps
 ==============  ===========================================  =================================
 
-:data:`BRAIN_NAMES` are the brains for any body (evolution draws from these); :data:`BODY_BRAINS`
-those made for one reference body, which refuse any other (``ca``: the lookup-table automata of
-paper 002 on the hexapod; ``walking-engine``: the walking engine of paper 003 on the biped).
+An entry says the brain's genome kind and the body it drives: :data:`BRAIN_NAMES` are the
+brains for any body (evolution draws from these); :data:`BODY_BRAINS` those made for one
+reference body, which refuse any other (``ca``: the lookup-table automata of paper 002 on the
+hexapod; ``walking-engine``: the walking engine of paper 003 on the biped).
 
 Parameters are named ``"<joint name>/<parameter>"`` after :attr:`bodies.plan.Joint.name` (the
 slot path), so :func:`map_parameters` carries learned values from one body to another.
@@ -40,13 +41,10 @@ slot path), so :func:`map_parameters` carries learned values from one body to an
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 
-from bodies.plan import BodyPlan
 from brains.base import (
     Brain,
     BrainError,
@@ -59,91 +57,24 @@ from brains.base import (
     Sensors,
     check_parameters,
 )
-from brains.ca import CaBrain, make_ca_brain
+from brains.ca import CaBrain
 from brains.cpg import CpgSpec
-from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain, make_cppn_brain
+from brains.cppn_mapping import CppnBrain
 from brains.hopf import HopfSpec
+from brains.registry import (
+    BODY_BRAINS,
+    BRAIN_NAMES,
+    BRAINS,
+    BrainEntry,
+    brain_entry,
+    brain_options,
+    make_brain,
+)
 from brains.sine import SineSpec
 from brains.spline import SplineSpec
 from brains.substrate import SubstrateSpec
-from brains.topology import DEFAULT_COUPLING_RANGE, BrainTopology
+from brains.topology import BrainTopology
 from brains.walking_engine import WalkingEngineSpec
-
-BRAIN_NAMES: tuple[str, ...] = (
-    "cpg",
-    "hopf",
-    "sine",
-    "spline",
-    "cppn-cpg",
-    "cppn-spline",
-    "hyperneat",
-)
-"""Brains for any body (evolution draws from these)."""
-
-BODY_BRAINS: tuple[str, ...] = ("ca", "walking-engine")
-"""Brains for one body only (``make_brain`` raises BrainError for another body)."""
-
-_DIRECT: dict[str, type] = {
-    "cpg": CpgSpec,
-    "hopf": HopfSpec,
-    "sine": SineSpec,
-    "spline": SplineSpec,
-    "cppn-cpg": CpgSpec,
-    "cppn-spline": SplineSpec,
-    "hyperneat": SubstrateSpec,
-    "walking-engine": WalkingEngineSpec,
-}
-_INTERNAL_FIELDS = frozenset({"topology", "brain_name", "plan"})
-
-
-def brain_options(name: str) -> tuple[str, ...]:
-    """The option names ``make_brain(name, ...)`` accepts."""
-    if name == "ca":
-        return tuple(f.name for f in dataclasses.fields(CaBrain) if f.init)
-    if name not in _DIRECT:
-        known = ", ".join(BRAIN_NAMES + BODY_BRAINS)
-        raise BrainError(f"unknown brain {name!r}; known: {known}")
-    fields = [f.name for f in dataclasses.fields(_DIRECT[name]) if f.name not in _INTERNAL_FIELDS]
-    if _DIRECT[name] is CpgSpec:
-        fields.append("coupling_range")
-    if name in CPPN_BRAIN_NAMES:
-        fields.append("cppn_config")
-    return tuple(fields)
-
-
-def make_brain(name: str, plan: BodyPlan, **options: Any) -> Brain:
-    """The brain ``name`` for ``plan``; BrainError for an unknown name or option."""
-    allowed = brain_options(name)
-    unknown = sorted(set(options) - set(allowed))
-    if unknown:
-        raise BrainError(
-            f"brain {name!r} has no option {unknown[0]!r}; options: {', '.join(allowed)}"
-        )
-    if name == "ca":
-        return make_ca_brain(plan, **options)
-    if name == "walking-engine":
-        return _walking_engine(plan, options)
-    coupling_range = int(options.pop("coupling_range", DEFAULT_COUPLING_RANGE))
-    cppn_config = options.pop("cppn_config", None)
-    topology = BrainTopology.from_plan(plan, coupling_range=coupling_range)
-    spec_type = _DIRECT[name]
-    try:
-        direct = spec_type(topology=topology, **options)
-    except TypeError as error:
-        raise BrainError(f"brain {name!r}: bad options {options}: {error}") from error
-    if name in CPPN_BRAIN_NAMES:
-        return make_cppn_brain(name, direct, cppn_config)
-    brain: Brain = direct
-    return brain
-
-
-def _walking_engine(plan: BodyPlan, options: dict[str, Any]) -> Brain:
-    try:
-        engine = WalkingEngineSpec(plan=plan, **options)
-    except TypeError as error:
-        raise BrainError(f"brain 'walking-engine': bad options {options}: {error}") from error
-    brain: Brain = engine
-    return brain
 
 
 def map_parameters(
@@ -168,8 +99,10 @@ def map_parameters(
 
 __all__ = [
     "BODY_BRAINS",
+    "BRAINS",
     "BRAIN_NAMES",
     "Brain",
+    "BrainEntry",
     "BrainError",
     "BrainSpec",
     "BrainTopology",
@@ -187,6 +120,7 @@ __all__ = [
     "SplineSpec",
     "SubstrateSpec",
     "WalkingEngineSpec",
+    "brain_entry",
     "brain_options",
     "check_parameters",
     "make_brain",

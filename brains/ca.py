@@ -24,6 +24,7 @@ The brain's candidates are integer tables (``"table"`` genomes, :mod:`genome.tab
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -255,14 +256,14 @@ class CaController:
         self._targets_step = step
 
 
-def make_ca_brain(plan: BodyPlan, **options: object) -> CaBrain:
+def make_ca_brain(plan: BodyPlan, options: dict[str, Any]) -> CaBrain:
     """The ``ca`` brain for ``plan`` (the hexapod); BrainError for another body or an option."""
     expected = tuple(f"{leg}.{joint}" for leg in HEXAPOD_LEGS for joint in ("swing", "lift"))
     if tuple(j.name for j in plan.active_joints) != expected:
         raise BrainError(f"brain 'ca' drives the hexapod's 12 leg joints; body {plan.name!r} "
                          "has other joints")
     try:
-        return CaBrain(**options)  # type: ignore[arg-type]
+        return CaBrain(**options)
     except TypeError as error:
         raise BrainError(f"brain 'ca': bad options {sorted(options)}: {error}") from None
 

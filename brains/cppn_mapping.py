@@ -48,8 +48,6 @@ from genome.brain_genome import BrainGenome, GenomeKind
 from genome.cppn import CppnConfig, CppnGenome, crossover_cppn, mutate_cppn, random_cppn
 from genome.cppn_network import cppn_network
 
-CPPN_BRAIN_NAMES: tuple[str, ...] = ("cppn-cpg", "cppn-spline", "hyperneat")
-
 CPG_CPPN_CONFIG = CppnConfig(num_inputs=6, num_outputs=3)
 """CPPN shape for cppn-cpg and hyperneat: (x1, y1, z1, x2, y2, z2) -> (weight, bias, gain)."""
 
@@ -260,28 +258,11 @@ def _brain(
     )
 
 
-def make_cppn_brain(
-    name: str, direct: DirectSpec, cppn_config: CppnConfig | None = None
-) -> CppnBrain:
-    """The CPPN brain ``name`` around an already built direct spec of the matching kind."""
-    if name == "cppn-cpg" and isinstance(direct, CpgSpec):
-        return cppn_cpg_brain(direct, cppn_config or CPG_CPPN_CONFIG)
-    if name == "cppn-spline" and isinstance(direct, SplineSpec):
-        return cppn_spline_brain(direct, cppn_config or SPLINE_CPPN_CONFIG)
-    if name == "hyperneat" and isinstance(direct, SubstrateSpec):
-        return hyperneat_brain(direct, cppn_config or CPG_CPPN_CONFIG)
-    if name not in CPPN_BRAIN_NAMES:
-        raise BrainError(f"unknown CPPN brain {name!r}; known: {', '.join(CPPN_BRAIN_NAMES)}")
-    raise BrainError(f"{name} cannot fill a {type(direct).__name__}")
-
-
 __all__ = [
     "CPG_CPPN_CONFIG",
-    "CPPN_BRAIN_NAMES",
     "SPLINE_CPPN_CONFIG",
     "CppnBrain",
     "cppn_cpg_brain",
     "cppn_spline_brain",
     "hyperneat_brain",
-    "make_cppn_brain",
 ]

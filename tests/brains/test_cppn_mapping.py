@@ -9,9 +9,9 @@ from brain_bodies import gecko_like
 from bodies.develop import develop
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
-from brains import make_brain
+from brains import BRAINS, make_brain
 from brains.base import BrainError, Sensors
-from brains.cppn_mapping import CPPN_BRAIN_NAMES, CppnBrain
+from brains.cppn_mapping import CppnBrain
 from genome.body import BodyLimits, random_body
 from genome.cppn import (
     CppnConfig,
@@ -22,6 +22,8 @@ from genome.cppn import (
     mutate_cppn,
 )
 from genome.cppn_network import cppn_network
+
+CPPN_BRAIN_NAMES = tuple(name for name, entry in BRAINS.items() if entry.genome_kind == "cppn")
 
 
 def _brain(name: str, plan: BodyPlan, **options) -> CppnBrain:  # type: ignore[no-untyped-def]

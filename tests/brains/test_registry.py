@@ -11,8 +11,16 @@ import numpy as np
 import pytest
 from brain_bodies import gecko_like, snake_like
 
+from bodies.library import reference_plan
 from bodies.plan import BodyPlan
-from brains import BRAIN_NAMES, brain_options, make_brain, map_parameters
+from brains import (
+    BODY_BRAINS,
+    BRAIN_NAMES,
+    BRAINS,
+    brain_options,
+    make_brain,
+    map_parameters,
+)
 from brains.base import BrainError, BrainSpec, Controller, Sensors
 from brains.cppn_mapping import CppnBrain
 from genome.cppn import CppnGenome
@@ -36,8 +44,29 @@ def _make(name: str, plan: BodyPlan) -> BrainSpec:
     return make_brain(name, plan, **options)
 
 
-def test_names_match_the_interface() -> None:
-    assert BRAIN_NAMES == ("cpg", "hopf", "sine", "spline", "cppn-cpg", "cppn-spline", "hyperneat")
+def test_the_lists_of_brains_are_the_entries_by_body() -> None:
+    assert all(name == entry.name for name, entry in BRAINS.items())
+    assert tuple(name for name, entry in BRAINS.items() if entry.body is None) == BRAIN_NAMES
+    assert tuple(name for name, entry in BRAINS.items() if entry.body is not None) == BODY_BRAINS
+
+
+@pytest.mark.parametrize("name", BRAINS)
+def test_every_brain_makes_a_controller_for_a_body_it_accepts(name: str) -> None:
+    entry = BRAINS[name]
+    plan = reference_plan(entry.body or "spider")
+    brain = make_brain(name, plan)
+    assert (brain.name, brain.genome_kind) == (name, entry.genome_kind)
+    controller = brain.controller_for(brain.born_candidate(brain.random_genome(
+        np.random.default_rng(1))))
+    n = len(plan.active_joints)
+    targets = controller.control(1 / 60, _sensors(n))
+    assert targets.shape == (n,) and np.all(np.isfinite(targets))
+
+
+@pytest.mark.parametrize("name", BODY_BRAINS)
+def test_a_brain_for_one_body_refuses_another(name: str) -> None:
+    with pytest.raises(BrainError, match=BRAINS[name].body):
+        make_brain(name, reference_plan("gecko"))
 
 
 @pytest.mark.parametrize("name", BRAIN_NAMES)
@@ -121,9 +150,10 @@ def test_unknown_brain_and_option_are_brain_errors() -> None:
     assert "cppn_config" in brain_options("hyperneat")
 
 
-def test_cppn_brains_are_cppn_brains() -> None:
-    for name in ("cppn-cpg", "cppn-spline", "hyperneat"):
-        assert isinstance(make_brain(name, gecko_like()), CppnBrain)
+@pytest.mark.parametrize("name", BRAIN_NAMES)
+def test_cppn_brains_are_cppn_brains(name: str) -> None:
+    brain = make_brain(name, gecko_like())
+    assert isinstance(brain, CppnBrain) == (BRAINS[name].genome_kind == "cppn")
 
 
 def test_parameters_carry_over_to_another_body_by_joint_name() -> None:
