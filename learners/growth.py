@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from learners.base import LearnerError
+from learners.common import require
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -38,3 +39,9 @@ class Growth:
             )
         if not callable(self.resample):
             raise LearnerError("growth: resample must be callable")
+
+
+def require_growth(growth: object, learner: str) -> None:
+    """LearnerError naming ``learner`` unless its option ``growth`` is a :class:`Growth` or None."""
+    require(growth is None or isinstance(growth, Growth), learner,
+            "growth must be a learners.growth.Growth")

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from learners.common import parse_options, require, unit_gaussian_step
-from learners.growth import Growth
+from learners.growth import Growth, require_growth
 from learners.policy_ranking import Policy, PolicyRankingLearner, power_exploitation
 
 NAME = "power"
@@ -39,11 +39,7 @@ class PowerOptions:
         require(self.ranking_size >= 1, NAME, "ranking_size must be >= 1")
         require(self.sigma > 0, NAME, f"sigma must be > 0, got {self.sigma}")
         require(0 < self.sigma_decay <= 1, NAME, "sigma_decay must be in (0, 1]")
-        require(
-            self.growth is None or isinstance(self.growth, Growth),
-            NAME,
-            "growth must be a learners.growth.Growth",
-        )
+        require_growth(self.growth, NAME)
 
 
 class PowerLearner(PolicyRankingLearner):

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from learners.common import parse_options, require, unit_gaussian_step
-from learners.growth import Growth
+from learners.growth import Growth, require_growth
 from learners.policy_ranking import Policy, PolicyRankingLearner, power_exploitation
 
 NAME = "power-es"
@@ -51,11 +51,7 @@ class PowerEsOptions:
             "min_sigma <= sigma <= max_sigma must hold with min_sigma > 0",
         )
         require(self.tau is None or self.tau > 0, NAME, "tau must be > 0")
-        require(
-            self.growth is None or isinstance(self.growth, Growth),
-            NAME,
-            "growth must be a learners.growth.Growth",
-        )
+        require_growth(self.growth, NAME)
 
 
 class PowerEsLearner(PolicyRankingLearner):

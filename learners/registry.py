@@ -113,16 +113,3 @@ def make_learner(name: str, **arguments: Any) -> Learner:
         raise LearnerError(f"learner {name!r}: missing argument {missing[0]!r}")
     return entry.make(**arguments)
 
-
-__all__ = [
-    "CPPN_LEARNERS",
-    "LEARNER_NAMES",
-    "REGISTRY",
-    "TABLE_LEARNERS",
-    "VECTOR_LEARNERS",
-    "LearnerEntry",
-    "LearnerFactory",
-    "learner_entry",
-    "learner_genome_kind",
-    "make_learner",
-]
