@@ -1,10 +1,12 @@
 """One individual's life: conception record, random streams, and :func:`live` (the worker task).
 
 An individual is *conceived* in the run's main process (:class:`Conception`: its id, its place in
-the run, its parents and its genotype as JSON) and *lives* in a worker (:func:`live`): its body
-genome develops into a body plan, its brain genome is expressed as a brain, it learns in infancy
-(unless the run is darwinian) and the result comes back as a :class:`~ecosystem.experiment.store.
-IndividualRow`, which the main process commits.
+the run, its parents, its :class:`~genome.genotype.Genotype` and the :class:`Development` of its
+body genome into a body plan with the brain made for it, the one development of its life) and
+*lives* in a worker (:func:`live`): its brain genome is expressed on that brain, it learns in
+infancy (unless the run is darwinian) and the result comes back as a :class:`~ecosystem.
+experiment.store.IndividualRow`, which the main process commits. The genotype becomes JSON text
+only there, in the row (and in an infancy checkpoint).
 
 **Randomness.** Every random draw of an individual comes from its own stream,
 ``SeedSequence(root_seed).spawn(...)[generation].spawn(...)[slot].spawn(...)[subsystem]``, built
@@ -24,8 +26,9 @@ from __future__ import annotations
 
 import time
 from concurrent.futures import Executor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import IntEnum
+from functools import cached_property
 
 import numpy as np
 
@@ -35,8 +38,10 @@ from ecosystem.experiment.config import BrainConfig, InfancyConfig, Inheritance
 from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.life_checkpoint import LifeCheckpoint
 from ecosystem.sim.episode import EpisodeSettings
-from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
+from genome.body_encoding import AnyBodyGenome
+from genome.brain_genome import BrainGenome, brain_genome_to_json
 from genome.errors import TolError
+from genome.genotype import Genotype, genotype_to_json
 
 
 class Stream(IntEnum):
@@ -61,16 +66,57 @@ def rng_for(root_seed: int, generation: int, slot: int, stream: Stream) -> np.ra
 
 
 @dataclass(frozen=True, kw_only=True)
+class DevelopedBody:
+    """A body plan and the brain made for it."""
+
+    plan: BodyPlan
+    brain: Brain
+
+
+@dataclass(frozen=True, kw_only=True)
+class DevelopmentFailure:
+    """Why a body genome has no life: ``reason`` starts with the stage that failed (``develop:``
+    or ``brain:``)."""
+
+    reason: str
+
+
+Development = DevelopedBody | DevelopmentFailure
+"""What a body genome developed into (:func:`develop_body`)."""
+
+
+def develop_body(body: AnyBodyGenome, brain: BrainConfig) -> Development:
+    """Develop ``body`` into a body plan and make the configured brain for it."""
+    from bodies.develop import develop
+    from brains import make_brain
+
+    try:
+        plan = develop(body)
+    except TolError as error:  # GenomeError, BodyError
+        return DevelopmentFailure(reason=f"develop: {error}")
+    try:
+        return DevelopedBody(plan=plan, brain=make_brain(brain.name, plan, **brain.options))
+    except TolError as error:  # BrainError
+        return DevelopmentFailure(reason=f"brain: {error}")
+
+
+@dataclass(frozen=True, kw_only=True)
 class Conception:
-    """A conceived individual, before it lives. ``brain_json`` is its brain genome as born."""
+    """A conceived individual, before it lives: its genotype as born, and the development of its
+    body genome (made once, at conception)."""
 
     id: int
     generation: int
     slot: int
     parents: tuple[int, ...]
     born_at: float
-    body_json: str
-    brain_json: str
+    genotype: Genotype
+    development: Development = field(compare=False, repr=False)
+
+    @cached_property
+    def genotype_json(self) -> tuple[str, str]:
+        """The JSON texts of its body and brain genomes, as the store keeps them."""
+        return genotype_to_json(self.genotype)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -105,22 +151,12 @@ class EmbodimentError(TolError):
     (``develop:`` or ``brain:``)."""
 
 
-def embody(body_json: str, brain_json: str, brain: BrainConfig) -> Embodiment:
-    """Develop the body genome and make the brain for it; EmbodimentError naming the stage."""
-    from bodies.develop import develop
-    from brains import make_brain
-    from genome.body_encoding import any_body_from_json
-
-    try:
-        plan = develop(any_body_from_json(body_json, source="body genome"))
-    except TolError as error:  # GenomeError, BodyError
-        raise EmbodimentError(f"develop: {error}") from error
-    try:
-        spec = make_brain(brain.name, plan, **brain.options)
-        born = brain_genome_from_json(brain_json)
-    except TolError as error:  # BrainError, GenomeError
-        raise EmbodimentError(f"brain: {error}") from error
-    return Embodiment(plan=plan, brain=spec, born=born)
+def embody(genotype: Genotype, development: Development) -> Embodiment:
+    """The individual of ``genotype`` on its developed body; EmbodimentError naming the stage
+    when the body did not develop or has no brain."""
+    if isinstance(development, DevelopmentFailure):
+        raise EmbodimentError(development.reason)
+    return Embodiment(plan=development.plan, brain=development.brain, born=genotype.brain)
 
 
 def live(
@@ -141,7 +177,7 @@ def live(
     """
     started = time.perf_counter() - (resume.wall_s if resume is not None else 0.0)
     try:
-        body = embody(conception.body_json, conception.brain_json, settings.brain)
+        body = embody(conception.genotype, conception.development)
     except EmbodimentError as error:
         return _failed(conception, str(error), started)
     descriptors = describe(body.plan)
@@ -183,7 +219,7 @@ def _evaluated_as_born(
     fitness = float(outcome.fitness)
     return _row(
         conception,
-        learned_brain=conception.brain_json,
+        learned_brain=conception.genotype_json[1],
         fitness=fitness,
         initial_fitness=fitness,
         curve=(fitness,),
@@ -234,10 +270,11 @@ def _learned(
         pause_at=pause_at if pause_at is not None else settings.infancy.evaluations,
     )
     if isinstance(result, InfancyPause):
+        body_json, brain_json = conception.genotype_json
         return LifeCheckpoint(
             individual_id=conception.id,
-            body_json=conception.body_json,
-            brain_json=conception.brain_json,
+            body_json=body_json,
+            brain_json=brain_json,
             infancy=result,
             wall_s=time.perf_counter() - started,
         )
@@ -264,7 +301,7 @@ def _failed(
 ) -> IndividualRow:
     return _row(
         conception,
-        learned_brain=conception.brain_json,
+        learned_brain=conception.genotype_json[1],
         fitness=0.0,
         initial_fitness=0.0,
         curve=(),
@@ -287,6 +324,7 @@ def _row(
     descriptors: dict[str, float],
     terms: dict[str, float],
 ) -> IndividualRow:
+    body_json, brain_json = conception.genotype_json
     return IndividualRow(
         id=conception.id,
         generation=conception.generation,
@@ -294,8 +332,8 @@ def _row(
         parents=conception.parents,
         born_at=conception.born_at,
         finished_at=time.time(),
-        body_genome=conception.body_json,
-        brain_genome=conception.brain_json,
+        body_genome=body_json,
+        brain_genome=brain_json,
         evaluations=len(curve),
         learned_brain=learned_brain,
         fitness=fitness,
@@ -310,11 +348,15 @@ def _row(
 
 __all__ = [
     "Conception",
+    "DevelopedBody",
+    "Development",
+    "DevelopmentFailure",
     "Embodiment",
     "EmbodimentError",
     "LifeSettings",
     "Stream",
     "describe",
+    "develop_body",
     "embody",
     "live",
     "rng_for",

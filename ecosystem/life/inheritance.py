@@ -28,8 +28,22 @@ Lamarckian inheritance across different bodies:
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 from ecosystem.experiment.config import INHERITANCE_MODES, ConfigError, Inheritance
 from ecosystem.experiment.store import IndividualRow
+from genome.brain_genome import brain_genome_from_json
+from genome.genotype import Genotype
+
+
+@dataclass(frozen=True, kw_only=True)
+class Parent:
+    """An individual as a parent: its id, the genotype it passes on to a child under the run's
+    inheritance mode, and its fitness (for selection)."""
+
+    id: int
+    genotype: Genotype
+    fitness: float
 
 
 def check_mode(mode: str) -> Inheritance:
@@ -41,10 +55,18 @@ def check_mode(mode: str) -> Inheritance:
     return mode  # type: ignore[return-value]
 
 
-def inherited_brain_json(parent: IndividualRow, mode: Inheritance) -> str:
-    """The brain genome (JSON) a child inherits from ``parent`` under ``mode``."""
-    check_mode(mode)
-    return parent.learned_brain if mode == "lamarckian" else parent.brain_genome
+def passes_on_learning(mode: Inheritance) -> bool:
+    """Whether a child inherits its parents' learned brain genomes under ``mode``."""
+    return check_mode(mode) == "lamarckian"
 
 
-__all__ = ["check_mode", "inherited_brain_json"]
+def parent_from_row(row: IndividualRow, born: Genotype, mode: Inheritance) -> Parent:
+    """The stored individual ``row`` (of genotype ``born``) as a parent under ``mode``: the
+    learned brain genome is read from the row when the child inherits it."""
+    if passes_on_learning(mode):
+        learned = brain_genome_from_json(row.learned_brain, f"individual {row.id} learned brain")
+        born = replace(born, brain=learned)
+    return Parent(id=row.id, genotype=born, fitness=row.fitness)
+
+
+__all__ = ["Parent", "check_mode", "parent_from_row", "passes_on_learning"]

@@ -29,9 +29,8 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 from ecosystem.experiment.store import IndividualRow
-from ecosystem.life.individual import Conception
+from ecosystem.life.individual import Conception, DevelopedBody
 from ecosystem.life.life_checkpoint import LifeCheckpoint
-from genome.errors import TolError
 
 PartResult = IndividualRow | LifeCheckpoint
 SubmitPart = Callable[[Conception, LifeCheckpoint | None, int | None], "Future[PartResult]"]
@@ -53,17 +52,14 @@ def slots_of(executor: Executor) -> int | None:
 
 def expected_cost(conception: Conception) -> tuple[int, int]:
     """How costly the life of ``conception`` is expected to be: (active joints, modules) of its
-    developed body, (0, 0) for a body that does not develop. The active joints predict a life's
-    time best (rank correlation 0.80 over the default run's lives, modules 0.66). Lives not
-    started yet start in this order, the costliest first."""
-    from bodies.develop import develop
-    from genome.body_encoding import any_body_from_json
-
-    try:
-        plan = develop(any_body_from_json(conception.body_json, source="body genome"))
-    except TolError:
+    developed body (the development it was conceived with), (0, 0) for a body that does not
+    develop or has no brain. The active joints predict a life's time best (rank correlation 0.80
+    over the default run's lives, modules 0.66). Lives not started yet start in this order, the
+    costliest first."""
+    development = conception.development
+    if not isinstance(development, DevelopedBody):
         return (0, 0)
-    return (len(plan.active_joints), len(plan.modules))
+    return (len(development.plan.active_joints), len(development.plan.modules))
 
 
 def next_store_point(done: int, store_every: int) -> int | None:

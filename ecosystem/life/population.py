@@ -42,18 +42,33 @@ import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, TypeVar
 
 import numpy as np
 
 from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
 from ecosystem.life.individual import Conception, LifeSettings
+from ecosystem.life.inheritance import Parent, parent_from_row
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
 from ecosystem.life.parallel_lives import ParallelLives, next_store_point, slots_of
+from genome.body_encoding import AnyBodyGenome
 
-Signature = Callable[[IndividualRow], frozenset[str]]
-"""A set describing an individual's body, for the diversity measure."""
+Signature = Callable[[AnyBodyGenome], frozenset[str]]
+"""A set describing a body genome, for the diversity measure."""
+
+
+class Ranked(Protocol):
+    """Anything ranked by fitness, ties going to the older (smaller id)."""
+
+    @property
+    def id(self) -> int: ...
+
+    @property
+    def fitness(self) -> float: ...
+
+
+R = TypeVar("R", bound=Ranked)
 
 
 class Conceiver(Protocol):
@@ -63,7 +78,7 @@ class Conceiver(Protocol):
 
     def conceive_child(
         self,
-        population: Sequence[IndividualRow],
+        population: Sequence[Parent],
         *,
         individual_id: int,
         generation: int,
@@ -95,10 +110,11 @@ class RunProgress:
     births_total: int
     best_fitness: float
     resumed: int
-    """How many of ``births_done`` were found in the store rather than lived in this session."""
+    """How many of ``births_done`` were found in the store rather than lived by this call of
+    :func:`evolve`."""
 
 
-ProgressCallback = Callable[[RunProgress], None]
+RunProgressCallback = Callable[[RunProgress], None]
 GenerationCallback = Callable[[GenerationRow], None]
 """Called with each generation's statistics right after the store committed them."""
 
@@ -123,30 +139,23 @@ def life_settings(config: EvolveConfig) -> LifeSettings:
 # ----------------------------------------------------------------------------- statistics
 
 
-def body_signature(row: IndividualRow) -> frozenset[str]:
+def body_signature(genome: AnyBodyGenome) -> frozenset[str]:
     """The body as a set of ``"<slot path>:<module type>"`` entries (one per module gene; a CPPN
     body's genes are the tree it grows)."""
-    return module_genes(row.body_genome, source=f"individual {row.id} body")
-
-
-def module_genes(body_json: str, *, source: str) -> frozenset[str]:
-    """The ``"<slot path>:<module type>"`` entries of a body genome (JSON of any encoding)."""
     from bodies.cppn_growth import grow_tree
     from genome.body import BodyGenome, iter_sites, path_name
-    from genome.body_encoding import any_body_from_json
 
-    genome = any_body_from_json(body_json, source=source)
     body = genome if isinstance(genome, BodyGenome) else grow_tree(genome)
     return frozenset(f"{path_name(s.path)}:{s.gene.module_type}" for s in iter_sites(body.root))
 
 
-def diversity(rows: Sequence[IndividualRow], signature: Signature = body_signature) -> float:
+def diversity(bodies: Sequence[AnyBodyGenome], signature: Signature = body_signature) -> float:
     """Mean pairwise Jaccard distance between the bodies' signatures, in [0, 1].
 
     0 means every body is the same tree of modules; 1 means no two bodies share a module type at
     any slot path. A population of one has diversity 0.
     """
-    sets = [signature(row) for row in rows]
+    sets = [signature(body) for body in bodies]
     distances = [
         1.0 - len(a & b) / len(a | b) if a | b else 0.0
         for a, b in itertools.combinations(sets, 2)
@@ -156,13 +165,13 @@ def diversity(rows: Sequence[IndividualRow], signature: Signature = body_signatu
 
 def generation_row(
     generation: int,
-    population: Sequence[IndividualRow],
+    population: Sequence[Parent],
     stored: dict[int, IndividualRow],
     births: int,
     signature: Signature,
 ) -> GenerationRow:
     """Statistics of ``population`` after ``generation``; ``births`` counts everyone so far."""
-    fitness = np.array([row.fitness for row in population], dtype=float)
+    fitness = np.array([parent.fitness for parent in population], dtype=float)
     best = best_of(population)
     evaluations = sum(stored[i].evaluations for i in range(1, births + 1))
     return GenerationRow(
@@ -172,31 +181,29 @@ def generation_row(
         best=float(fitness.max()),
         mean=float(fitness.mean()),
         median=float(np.median(fitness)),
-        diversity=diversity(population, signature),
+        diversity=diversity([parent.genotype.body for parent in population], signature),
         best_id=best.id,
-        population=tuple(sorted(row.id for row in population)),
+        population=tuple(sorted(parent.id for parent in population)),
         finished_at=time.time(),
     )
 
 
-def ranked(rows: Iterable[IndividualRow]) -> list[IndividualRow]:
+def ranked(rows: Iterable[R]) -> list[R]:
     """Best first: higher fitness, then older (smaller id)."""
     return sorted(rows, key=lambda row: (-row.fitness, row.id))
 
 
-def best_of(rows: Iterable[IndividualRow]) -> IndividualRow:
+def best_of(rows: Iterable[R]) -> R:
     return ranked(rows)[0]
 
 
-def survivors(
-    scheme: str, mu: int, parents: Sequence[IndividualRow], children: Sequence[IndividualRow]
-) -> list[IndividualRow]:
+def survivors(scheme: str, mu: int, parents: Sequence[R], children: Sequence[R]) -> list[R]:
     """The next generation of a generational scheme (``plus`` or ``comma``)."""
     pool = list(children) if scheme == "comma" else [*parents, *children]
     return sorted(ranked(pool)[:mu], key=lambda row: row.id)
 
 
-def dies(death: str, population: Sequence[IndividualRow]) -> IndividualRow:
+def dies(death: str, population: Sequence[R]) -> R:
     """Who dies after a steady-state birth: the ``worst`` (ties: oldest) or the ``oldest``."""
     if death == "oldest":
         return min(population, key=lambda row: row.id)
@@ -207,23 +214,25 @@ def dies(death: str, population: Sequence[IndividualRow]) -> IndividualRow:
 
 
 @dataclass(kw_only=True)
-class _Session:
-    """One session of a run: what it needs, and its counters."""
+class _EvolutionRun:
+    """A run as this process walks it (from its start, taking what the store holds): what it
+    needs, and its counters."""
 
     config: EvolveConfig
     store: RunStore
     conceiver: Conceiver
     live: LiveFunction
     executor: Executor | None
-    progress: ProgressCallback | None
+    progress: RunProgressCallback | None
     on_generation: GenerationCallback | None
     signature: Signature
     stored: dict[int, IndividualRow]
     generations_stored: set[int]
     births_total: int
     checkpoints: dict[int, LifeCheckpoint]
-    """The infancy checkpoints found in the store when the session began (where unfinished
-    lives resume); a life's later checkpoints go to the store and straight on to its next part."""
+    """The infancy checkpoints found in the store when this process began the run (where
+    unfinished lives resume); a life's later checkpoints go to the store and straight on to its
+    next part."""
     resumed: int = 0
     best_fitness: float = float("-inf")
 
@@ -256,8 +265,7 @@ class _Session:
         if row is None:
             return None
         same = (
-            row.body_genome == conception.body_json
-            and row.brain_genome == conception.brain_json
+            (row.body_genome, row.brain_genome) == conception.genotype_json
             and row.parents == conception.parents
             and (row.generation, row.slot) == (conception.generation, conception.slot)
         )
@@ -268,9 +276,14 @@ class _Session:
             )
         return row
 
-    def live_all(self, conceptions: Sequence[Conception], generation: int) -> list[IndividualRow]:
-        """Rows of all ``conceptions``: stored ones, and the others lived in parallel, in parts
-        (:mod:`ecosystem.life.parallel_lives`)."""
+    def parent(self, conception: Conception) -> Parent:
+        """The lived individual of ``conception`` as a parent."""
+        row = self.stored[conception.id]
+        return parent_from_row(row, conception.genotype, self.config.experiment.inheritance)
+
+    def live_all(self, conceptions: Sequence[Conception], generation: int) -> list[Parent]:
+        """All ``conceptions`` as parents: stored ones, and the others lived in parallel, in
+        parts (:mod:`ecosystem.life.parallel_lives`)."""
         pending = [c for c in conceptions if self.known(c) is None]
         if self.executor is None or len(pending) <= 1:
             for conception in pending:
@@ -284,7 +297,7 @@ class _Session:
                 keep_checkpoint=self.keep_checkpoint,
                 commit=lambda row: self.commit(row, generation),
             ).run([(c, self.checkpoint_of(c)) for c in pending])
-        return [self.stored[c.id] for c in conceptions]
+        return [self.parent(c) for c in conceptions]
 
     def live_here(self, conception: Conception) -> IndividualRow:
         """The life of ``conception`` in this process (its batches through the executor), part
@@ -321,9 +334,7 @@ class _Session:
         checkpoint = self.checkpoints.get(conception.id)
         if checkpoint is None:
             return None
-        if (checkpoint.body_json, checkpoint.brain_json) != (
-            conception.body_json, conception.brain_json
-        ):
+        if (checkpoint.body_json, checkpoint.brain_json) != conception.genotype_json:
             raise StoreError(
                 f"{self.store.directory}: the infancy checkpoint of individual {conception.id} "
                 "is of another genotype than the one this run conceives again: the run was "
@@ -331,9 +342,7 @@ class _Session:
             )
         return checkpoint
 
-    def close_generation(
-        self, generation: int, population: Sequence[IndividualRow], births: int
-    ) -> None:
+    def close_generation(self, generation: int, population: Sequence[Parent], births: int) -> None:
         """Store the statistics of ``generation`` (once); ``births``: the last id born so far."""
         if generation in self.generations_stored:
             return
@@ -351,14 +360,14 @@ def evolve(
     conceiver: Conceiver,
     live: LiveFunction,
     executor: Executor | None = None,
-    progress: ProgressCallback | None = None,
+    progress: RunProgressCallback | None = None,
     on_generation: GenerationCallback | None = None,
     signature: Signature = body_signature,
 ) -> list[IndividualRow]:
     """Run (or resume) the evolution of ``config`` into ``store``; the final population.
-    ``on_generation`` is called with each generation this session stores."""
+    ``on_generation`` is called with each generation this call stores."""
     stored = {row.id: row for row in store.individuals()}
-    session = _Session(
+    run = _EvolutionRun(
         config=config,
         store=store,
         conceiver=conceiver,
@@ -377,57 +386,57 @@ def evolve(
         resumed=len(stored),
         best_fitness=max((row.fitness for row in stored.values()), default=float("-inf")),
     )
-    session.report(0)
-    population = _initial_population(session)
+    run.report(0)
+    population = _initial_population(run)
     if config.population.scheme == "steady-state":
-        return _steady_state(session, population)
-    return _generational(session, population)
+        population = _steady_state(run, population)
+    else:
+        population = _generational(run, population)
+    return [stored[parent.id] for parent in population]
 
 
-def _initial_population(session: _Session) -> list[IndividualRow]:
+def _initial_population(run: _EvolutionRun) -> list[Parent]:
     conceptions = [
-        session.conceiver.conceive_random(individual_id=slot + 1, generation=0, slot=slot)
-        for slot in range(session.config.population.mu)
+        run.conceiver.conceive_random(individual_id=slot + 1, generation=0, slot=slot)
+        for slot in range(run.config.population.mu)
     ]
-    population = session.live_all(conceptions, 0)
-    session.close_generation(0, population, session.config.population.mu)
+    population = run.live_all(conceptions, 0)
+    run.close_generation(0, population, run.config.population.mu)
     return population
 
 
-def _generational(session: _Session, population: list[IndividualRow]) -> list[IndividualRow]:
-    p = session.config.population
+def _generational(run: _EvolutionRun, population: list[Parent]) -> list[Parent]:
+    p = run.config.population
     next_id = p.mu + 1
     for generation in range(1, p.generations + 1):
         conceptions = []
         for slot in range(p.offspring):
             conceptions.append(
-                session.conceiver.conceive_child(
+                run.conceiver.conceive_child(
                     population, individual_id=next_id, generation=generation, slot=slot
                 )
             )
             next_id += 1
-        children = session.live_all(conceptions, generation)
+        children = run.live_all(conceptions, generation)
         population = survivors(p.scheme, p.mu, population, children)
-        session.close_generation(generation, population, next_id - 1)
+        run.close_generation(generation, population, next_id - 1)
     return population
 
 
-def _steady_state(session: _Session, population: list[IndividualRow]) -> list[IndividualRow]:
-    p = session.config.population
+def _steady_state(run: _EvolutionRun, population: list[Parent]) -> list[Parent]:
+    p = run.config.population
     for birth in range(p.births):
         generation, slot = 1 + birth // p.offspring, birth % p.offspring
-        conception = session.conceiver.conceive_child(
+        conception = run.conceiver.conceive_child(
             population, individual_id=p.mu + birth + 1, generation=generation, slot=slot
         )
-        child = session.known(conception)
-        if child is None:
-            child = session.live_here(conception)
-            session.commit(child, generation)
-        population = [*population, child]
+        if run.known(conception) is None:
+            run.commit(run.live_here(conception), generation)
+        population = [*population, run.parent(conception)]
         dead = dies(p.death, population)
-        population = [row for row in population if row.id != dead.id]
+        population = [parent for parent in population if parent.id != dead.id]
         if slot == p.offspring - 1 or birth == p.births - 1:
-            session.close_generation(generation, population, p.mu + birth + 1)
+            run.close_generation(generation, population, p.mu + birth + 1)
     return population
 
 
@@ -435,8 +444,9 @@ __all__ = [
     "Conceiver",
     "GenerationCallback",
     "LiveFunction",
-    "ProgressCallback",
+    "Ranked",
     "RunProgress",
+    "RunProgressCallback",
     "best_of",
     "body_signature",
     "dies",
@@ -444,7 +454,6 @@ __all__ = [
     "evolve",
     "generation_row",
     "life_settings",
-    "module_genes",
     "ranked",
     "survivors",
     "total_births",

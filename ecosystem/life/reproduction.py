@@ -6,19 +6,23 @@ individuals drawn without replacement (with replacement only if the tournament i
 the population); the second tournament excludes the first winner when there is anyone else. The
 winner is the fittest entrant; ties go to the older (smaller id).
 
-Its **body genome** is ``crossover_body(a, b)`` with probability ``body.crossover_probability``
+Parents are :class:`~ecosystem.life.inheritance.Parent` values: the genotype each passes on
+under the run's inheritance mode (:mod:`ecosystem.life.inheritance`), and its fitness. Its
+**body genome** is ``crossover_body(a, b)`` with probability ``body.crossover_probability``
 (else a copy of ``a``'s), then one ``mutate_body``; with ``body.encoding = "cppn"`` the same with
 the CPPN body operators (:mod:`genome.cppn_body`), redone (up to :data:`CHILD_BODY_ATTEMPTS` times)
 until the child has an active joint unless ``body.allow_immobile``. Its **brain genome** starts
-from what the parents pass on under the inheritance mode (:mod:`ecosystem.life.inheritance`); the
-child's brain varies it (:meth:`brains.base.Brain.child_genome`, with the ``[brain]`` rates):
-direct brains cross by parameter name, express on the child's body and mutate each parameter
-(:mod:`brains.direct`); CPPN brains cross and mutate the CPPN (:mod:`brains.cppn_mapping`). A child
-whose body has no brain gets the brain's bodiless rules (:meth:`brains.base.Brain.bodiless`, the
+from the brain genomes the parents pass on; the child's brain varies it
+(:meth:`brains.base.Brain.child_genome`, with the ``[brain]`` rates): direct brains cross by
+parameter name, express on the child's body and mutate each parameter (:mod:`brains.direct`);
+CPPN brains cross and mutate the CPPN (:mod:`brains.cppn_mapping`). A child whose body has no
+brain gets the brain's bodiless rules (:meth:`brains.base.Brain.bodiless`, the
 brain made for the gecko standing in for the body it lacks).
 
 All draws come from the child's CONCEPTION stream (fresh brain values from its BRAIN_INIT stream),
-so a conception depends only on the seed, the child's place and its candidate parents.
+so a conception depends only on the seed, the child's place and its candidate parents. The
+child's body develops once, here (:func:`ecosystem.life.individual.develop_body`): the
+conception carries the development to its life.
 """
 
 from __future__ import annotations
@@ -32,14 +36,20 @@ import numpy as np
 
 from brains.base import Brain, GenomeRules, GenomeVariation
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import IndividualRow
-from ecosystem.life.individual import Conception, Stream, rng_for
-from ecosystem.life.inheritance import inherited_brain_json
+from ecosystem.life.individual import (
+    Conception,
+    DevelopedBody,
+    Development,
+    Stream,
+    develop_body,
+    rng_for,
+)
+from ecosystem.life.inheritance import Parent
 from genome.body import BodyGenome, BodyLimits
 from genome.body_encoding import AnyBodyGenome
-from genome.brain_genome import BrainGenome, brain_genome_from_json, brain_genome_to_json
 from genome.cppn_body import CppnBodyGenome
-from genome.errors import GenomeError, TolError
+from genome.errors import GenomeError
+from genome.genotype import Genotype
 
 RANDOM_BODY_ATTEMPTS = 100
 """Random bodies drawn at most for one initial individual (see ``Breeder.conceive_random``)."""
@@ -47,24 +57,22 @@ CHILD_BODY_ATTEMPTS = 20
 """Variations of the parents' CPPN bodies tried at most for one child with an active joint."""
 
 
-def tournament(
-    population: Sequence[IndividualRow], size: int, rng: np.random.Generator
-) -> IndividualRow:
+def tournament(population: Sequence[Parent], size: int, rng: np.random.Generator) -> Parent:
     """The fittest of ``size`` entrants drawn from ``population`` (ties: the smaller id)."""
     if not population:
         raise ValueError("tournament on an empty population")
     replace = size > len(population)
     picks = rng.choice(len(population), size=size, replace=replace)
     entrants = [population[int(i)] for i in picks]
-    return max(entrants, key=lambda row: (row.fitness, -row.id))
+    return max(entrants, key=lambda parent: (parent.fitness, -parent.id))
 
 
 def select_parents(
-    population: Sequence[IndividualRow], size: int, rng: np.random.Generator
-) -> tuple[IndividualRow, IndividualRow]:
+    population: Sequence[Parent], size: int, rng: np.random.Generator
+) -> tuple[Parent, Parent]:
     """Two tournament winners; the second is another individual whenever there is one."""
     first = tournament(population, size, rng)
-    others = [row for row in population if row.id != first.id]
+    others = [parent for parent in population if parent.id != first.id]
     second = tournament(others, size, rng) if others else first
     return first, second
 
@@ -100,31 +108,43 @@ class Breeder:
         for _ in range(RANDOM_BODY_ATTEMPTS):
             body = random_body_genome(body_config.encoding, body_config.family, rng,
                                       self.body_limits())
-            if body_config.allow_immobile or self._brain_for(body) is not None:
+            development = self._develop(body)
+            if body_config.allow_immobile or isinstance(development, DevelopedBody):
                 break
-        return self.conceive_with_body(body, individual_id=individual_id, generation=generation,
-                                       slot=slot)
+        return self._founder(body, development, individual_id=individual_id,
+                             generation=generation, slot=slot)
 
     def conceive_with_body(
         self, body: AnyBodyGenome, *, individual_id: int, generation: int, slot: int
     ) -> Conception:
         """An individual of the given body with a random brain (from its BRAIN_INIT stream)."""
-        from genome.body_encoding import any_body_to_json as body_to_json
+        return self._founder(body, self._develop(body), individual_id=individual_id,
+                             generation=generation, slot=slot)
 
-        brain = self._fresh_brain(body, rng_for(self.seed, generation, slot, Stream.BRAIN_INIT))
+    def _founder(
+        self,
+        body: AnyBodyGenome,
+        development: Development,
+        *,
+        individual_id: int,
+        generation: int,
+        slot: int,
+    ) -> Conception:
+        init_rng = rng_for(self.seed, generation, slot, Stream.BRAIN_INIT)
+        brain = self._rules_for(development).random_genome(init_rng)
         return Conception(
             id=individual_id,
             generation=generation,
             slot=slot,
             parents=(),
             born_at=time.time(),
-            body_json=body_to_json(body),
-            brain_json=brain_genome_to_json(brain),
+            genotype=Genotype(body=body, brain=brain),
+            development=development,
         )
 
     def conceive_child(
         self,
-        population: Sequence[IndividualRow],
+        population: Sequence[Parent],
         *,
         individual_id: int,
         generation: int,
@@ -138,8 +158,8 @@ class Breeder:
 
     def conceive_pair(
         self,
-        a: IndividualRow,
-        b: IndividualRow,
+        a: Parent,
+        b: Parent,
         *,
         individual_id: int,
         generation: int,
@@ -152,39 +172,38 @@ class Breeder:
 
     def _conceive(
         self,
-        a: IndividualRow,
-        b: IndividualRow,
+        a: Parent,
+        b: Parent,
         rng: np.random.Generator,
         *,
         individual_id: int,
         generation: int,
         slot: int,
     ) -> Conception:
-        from genome.body_encoding import any_body_to_json as body_to_json
-
-        body = self._child_body(a, b, rng)
+        body, development = self._child_body(a, b, rng)
         init_rng = rng_for(self.seed, generation, slot, Stream.BRAIN_INIT)
-        brain = self._child_brain(a, b, body, rng, init_rng)
+        brain = self._rules_for(development).child_genome(
+            a.genotype.brain, b.genotype.brain, rng, init_rng, self._variation
+        )
         return Conception(
             id=individual_id,
             generation=generation,
             slot=slot,
             parents=(a.id, b.id),
             born_at=time.time(),
-            body_json=body_to_json(body),
-            brain_json=brain_genome_to_json(brain),
+            genotype=Genotype(body=body, brain=brain),
+            development=development,
         )
 
     # ------------------------------------------------------------------ bodies
 
     def _child_body(
-        self, a: IndividualRow, b: IndividualRow, rng: np.random.Generator
-    ) -> AnyBodyGenome:
-        from genome.body_encoding import any_body_from_json
+        self, a: Parent, b: Parent, rng: np.random.Generator
+    ) -> tuple[AnyBodyGenome, Development]:
+        """The child's body genome and its development."""
         from genome.variation import crossover_body, mutate_body
 
-        body_a = any_body_from_json(a.body_genome, source=f"individual {a.id} body")
-        body_b = any_body_from_json(b.body_genome, source=f"individual {b.id} body")
+        body_a, body_b = a.genotype.body, b.genotype.body
         if isinstance(body_a, CppnBodyGenome) and isinstance(body_b, CppnBodyGenome):
             return self._child_cppn_body(body_a, body_b, rng)
         if not (isinstance(body_a, BodyGenome) and isinstance(body_b, BodyGenome)):
@@ -194,11 +213,12 @@ class Breeder:
             body = crossover_body(body_a, body_b, rng, limits)
         else:
             body = body_a
-        return mutate_body(body, rng, limits)
+        child = mutate_body(body, rng, limits)
+        return child, self._develop(child)
 
     def _child_cppn_body(
         self, a: CppnBodyGenome, b: CppnBodyGenome, rng: np.random.Generator
-    ) -> CppnBodyGenome:
+    ) -> tuple[CppnBodyGenome, Development]:
         """Crossover (with ``body.crossover_probability``) and one mutation of the parents' CPPN
         bodies, redone until the child has an active joint (unless ``body.allow_immobile``)."""
         from genome.cppn_body import crossover_cppn_body, mutate_cppn_body
@@ -206,27 +226,22 @@ class Breeder:
         for _ in range(CHILD_BODY_ATTEMPTS):
             crossed = rng.random() < self.config.body.crossover_probability
             body = mutate_cppn_body(crossover_cppn_body(a, b, rng) if crossed else a, rng)
-            if self.config.body.allow_immobile or self._brain_for(body) is not None:
+            development = self._develop(body)
+            if self.config.body.allow_immobile or isinstance(development, DevelopedBody):
                 break
-        return body
+        return body, development
 
-    def _brain_for(self, body: AnyBodyGenome) -> Brain | None:
-        """The child's brain, or None when its body does not develop or has no brain."""
-        from bodies.develop import develop
-        from brains import make_brain
-
-        try:
-            plan = develop(body)
-            return make_brain(self.config.brain.name, plan, **self.config.brain.options)
-        except TolError:  # the body's life will fail with the reason; nothing to map onto
-            return None
+    def _develop(self, body: AnyBodyGenome) -> Development:
+        """The body plan of ``body`` and the child's brain for it, or why it has none."""
+        return develop_body(body, self.config.brain)
 
     # ------------------------------------------------------------------ brains
 
-    def _rules_for(self, body: AnyBodyGenome) -> GenomeRules:
+    def _rules_for(self, development: Development) -> GenomeRules:
         """The genome rules of the child's brain, or the bodiless ones when it has none."""
-        brain = self._brain_for(body)
-        return brain if brain is not None else self._reference_brain.bodiless()
+        if isinstance(development, DevelopedBody):
+            return development.brain
+        return self._reference_brain.bodiless()
 
     @cached_property
     def _reference_brain(self) -> Brain:
@@ -237,23 +252,6 @@ class Breeder:
         return make_brain(
             self.config.brain.name, reference_plan("gecko"), **self.config.brain.options
         )
-
-    def _fresh_brain(self, body: AnyBodyGenome, rng: np.random.Generator) -> BrainGenome:
-        return self._rules_for(body).random_genome(rng)
-
-    def _child_brain(
-        self,
-        a: IndividualRow,
-        b: IndividualRow,
-        body: AnyBodyGenome,
-        rng: np.random.Generator,
-        init_rng: np.random.Generator,
-    ) -> BrainGenome:
-        mode = self.config.experiment.inheritance
-        source_a, source_b = f"individual {a.id} brain", f"individual {b.id} brain"
-        brain_a = brain_genome_from_json(inherited_brain_json(a, mode), source_a)
-        brain_b = brain_genome_from_json(inherited_brain_json(b, mode), source_b)
-        return self._rules_for(body).child_genome(brain_a, brain_b, rng, init_rng, self._variation)
 
     @property
     def _variation(self) -> GenomeVariation:

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 from ecosystem.experiment.config import ConfigError, EvolveConfig
 from ecosystem.experiment.store import IndividualRow, RunStore
-from ecosystem.life.population import GenerationCallback, ProgressCallback
+from ecosystem.life.population import GenerationCallback, RunProgressCallback
 from genome.errors import TolError
 
 if TYPE_CHECKING:
@@ -73,7 +73,7 @@ def run_evolution(
     *,
     executor: Executor | None = None,
     resume: bool = False,
-    progress: ProgressCallback | None = None,
+    progress: RunProgressCallback | None = None,
 ) -> EvolutionRun:
     """Run the population of ``config`` in the new directory ``run_dir``; the finished run.
 
@@ -160,7 +160,7 @@ def evolve_stored_run(
     store: RunStore,
     executor: Executor | None,
     *,
-    progress: ProgressCallback | None = None,
+    progress: RunProgressCallback | None = None,
     on_generation: GenerationCallback | None = None,
 ) -> list[IndividualRow]:
     """The population of ``config`` evolved (or resumed) in ``store`` with the project's
@@ -191,7 +191,7 @@ def _run(
     target: RunStore | Path,
     config: EvolveConfig,
     executor: Executor | None,
-    progress: ProgressCallback | None,
+    progress: RunProgressCallback | None,
 ) -> EvolutionRun:
     """Open the executor, create the run (``target`` a new directory) or take the opened one,
     evolve, recording each generation as it is stored; the store is closed whatever happens."""

@@ -52,12 +52,15 @@ def replay_outcome(
     from dataclasses import replace
 
     from ecosystem.life.evaluation import make_controller
-    from ecosystem.life.individual import EmbodimentError, embody
+    from ecosystem.life.individual import EmbodimentError, develop_body, embody
     from ecosystem.sim.episode import recording_settings, run_episode
+    from genome.errors import GenomeError
+    from genome.genotype import genotype_from_json
 
     try:
-        body = embody(row.body_genome, row.learned_brain, config.brain)
-    except EmbodimentError as error:
+        learned = genotype_from_json(row.body_genome, row.learned_brain, f"individual {row.id}")
+        body = embody(learned, develop_body(learned.body, config.brain))
+    except (GenomeError, EmbodimentError) as error:
         raise StoreError(f"individual {row.id} cannot be replayed: {error}") from None
     controller = make_controller(body.brain, body.born_parameters())
     settings = config.episode

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.life.arena.placement import Placement
+from ecosystem.life.arena.birth_placement import Placement
 from ecosystem.life.arena.resident import ADULT, INFANT, Resident
 from ecosystem.life.individual import Conception
 

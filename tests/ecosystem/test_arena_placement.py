@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ecosystem.life.arena.placement import place, point_in_disc
+from ecosystem.life.arena.birth_placement import place, point_in_disc
 
 
 def test_points_lie_in_the_disc_with_uniform_density() -> None:

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ecosystem.life.arena.birth_placement import Placement
 from ecosystem.life.arena.ops import ArenaOps
-from ecosystem.life.arena.placement import Placement
 from ecosystem.life.arena.resident import ADULT, Resident
 
 AGE = "age"

@@ -16,7 +16,14 @@
 **Randomness.** Every draw comes from a stream of the root seed and the individual's id: its
 conception (parents' tournament, variation, fresh brain values: the breeder's streams of
 generation 0 and slot ``id``, :func:`ecosystem.life.individual.rng_for`), its learner and its
-placement (:class:`Purpose`). The same seed gives the same arena run.
+placement (:class:`~ecosystem.life.arena.streams.ArenaStream`). The same seed gives the same arena
+run.
+
+**Genotypes.** A conception carries its genotype as a value and the one development of its body
+(:class:`~ecosystem.life.individual.Conception`); the arena keeps, for every living resident, the
+genotype it passes on to a child (:attr:`ArenaState.heritage`: the born one, with the learned
+brain genome once it matured in a lamarckian run), and hands parents to the breeder as
+:class:`~ecosystem.life.inheritance.Parent` values. JSON text appears only in the stored rows.
 
 **Checkpoints and resume.** A checkpoint is the pickled :class:`ArenaState` with the world's
 snapshot (:meth:`~ecosystem.sim.arena.ArenaWorld.snapshot`). The running arena continues from
@@ -34,7 +41,7 @@ from __future__ import annotations
 import math
 import pickle
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -42,12 +49,14 @@ import numpy as np
 from brains.base import Controller
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.arena_store import ArenaEvent, ArenaIndividual, ArenaStore, CensusRow
-from ecosystem.experiment.store import IndividualRow, StoreError
+from ecosystem.experiment.store import StoreError
 from ecosystem.life.arena.autonomous import AutonomousReproduction
+from ecosystem.life.arena.birth_placement import Placement, place
 from ecosystem.life.arena.central import CentralSelection
-from ecosystem.life.arena.placement import Placement, place
 from ecosystem.life.arena.resident import ADULT, Resident, window_speed_cm_s
+from ecosystem.life.arena.streams import ArenaStream
 from ecosystem.life.individual import Conception, EmbodimentError, describe, embody
+from ecosystem.life.inheritance import Parent, passes_on_learning
 from ecosystem.life.learner_setup import make_infancy_learner
 from ecosystem.life.reproduction import Breeder
 from ecosystem.life.windows import WindowLearning
@@ -55,18 +64,10 @@ from ecosystem.sim.arena import ArenaSettings, ArenaSnapshot, ArenaWorld
 from ecosystem.sim.episode import CHECK_HZ, EpisodeSettings
 from genome.brain_genome import brain_genome_to_json
 from genome.errors import TolError
+from genome.genotype import Genotype
 
 CENSUS_INTERVAL_S = 1.0
 """Simulated time between two census rows (s)."""
-
-
-class Purpose:
-    """The arena's random streams of one individual (``SeedSequence(seed, spawn_key=(id,
-    purpose))``); its conception draws from the breeder's streams of (generation 0, slot id)."""
-
-    LEARNER = 2
-    PLACEMENT = 3
-    LEARNER_START = 4
 
 
 class ArenaObserver(Protocol):
@@ -91,6 +92,8 @@ class ArenaState:
 
     config: ArenaConfig
     residents: dict[int, Resident] = field(default_factory=dict)
+    heritage: dict[int, Genotype] = field(default_factory=dict)
+    """For every resident: the genotype it passes on to a child (see the module doc)."""
     scheme: CentralSelection | AutonomousReproduction | None = None
     next_id: int = 0
     next_seq: int = 0
@@ -263,7 +266,11 @@ class Arena:
         assert learning is not None
         resident.phase = ADULT
         resident.infancy_fitness = float(learning.best_fitness)
-        resident.learned_json = brain_genome_to_json(resident.brain.learned_genome(learning.best))
+        learned = resident.brain.learned_genome(learning.best)
+        resident.learned_json = brain_genome_to_json(learned)
+        if passes_on_learning(self.config.experiment.inheritance):
+            heritage = self.state.heritage
+            heritage[resident.id] = replace(heritage[resident.id], brain=learned)
         self.world.set_controller(resident.id, self._adult_controller(resident))
         self.emit("mature", resident.id, (), infancy_fitness=resident.infancy_fitness)
 
@@ -277,9 +284,9 @@ class Arena:
         self.state.next_id += 1
         return self.state.next_id - 1
 
-    def rng(self, individual_id: int, purpose: int) -> np.random.Generator:
+    def rng(self, individual_id: int, stream: ArenaStream) -> np.random.Generator:
         sequence = np.random.SeedSequence(self.config.experiment.seed,
-                                          spawn_key=(individual_id, purpose))
+                                          spawn_key=(individual_id, int(stream)))
         return np.random.default_rng(sequence)
 
     def positions_xy(self, ids: Sequence[int]) -> np.ndarray:
@@ -288,7 +295,7 @@ class Arena:
     def free_placement(self, individual_id: int, centre_xy: tuple[float, float],
                        radius_m: float) -> Placement | None:
         return place(
-            self.rng(individual_id, Purpose.PLACEMENT), centre_xy=centre_xy, radius_m=radius_m,
+            self.rng(individual_id, ArenaStream.PLACEMENT), centre_xy=centre_xy, radius_m=radius_m,
             occupied_xy=self.world.positions_xy(list(self.residents)),
             clearance_m=self.config.arena.spawn_clearance_m,
             half_size_m=0.5 * self.config.arena.size_m,
@@ -307,13 +314,18 @@ class Arena:
                                              slot=individual_id)
 
     def conceive_by_tournament(self, pool: Sequence[Resident], individual_id: int) -> Conception:
-        rows = [_as_row(r) for r in sorted(pool, key=lambda r: r.id)]
-        return self._breeder.conceive_child(rows, individual_id=individual_id, generation=0,
+        parents = [self._parent(r) for r in sorted(pool, key=lambda r: r.id)]
+        return self._breeder.conceive_child(parents, individual_id=individual_id, generation=0,
                                             slot=individual_id)
 
     def conceive_from(self, a: Resident, b: Resident, individual_id: int) -> Conception:
-        return self._breeder.conceive_pair(_as_row(a), _as_row(b), individual_id=individual_id,
-                                           generation=0, slot=individual_id)
+        return self._breeder.conceive_pair(self._parent(a), self._parent(b),
+                                           individual_id=individual_id, generation=0,
+                                           slot=individual_id)
+
+    def _parent(self, resident: Resident) -> Parent:
+        return Parent(id=resident.id, genotype=self.state.heritage[resident.id],
+                      fitness=resident.fitness)
 
     def give_birth(self, conception: Conception, placement: Placement,
                    origin: str) -> Resident | str:
@@ -321,11 +333,12 @@ class Arena:
             resident = self._embody(conception, origin)
         except EmbodimentError as error:
             self.emit("miscarriage", conception.id, conception.parents, reason=str(error),
-                      body_genome=conception.body_json)
+                      body_genome=conception.genotype_json[0])
             return str(error)
         self.world.add(resident.id, resident.plan, x_m=placement.x_m, y_m=placement.y_m,
                        yaw_rad=placement.yaw_rad)
         self.residents[resident.id] = resident
+        self.state.heritage[resident.id] = conception.genotype
         if origin != "initial":
             self.state.births += 1
         self.emit("birth", resident.id, resident.parents, origin=origin,
@@ -335,13 +348,14 @@ class Arena:
         return resident
 
     def _embody(self, conception: Conception, origin: str) -> Resident:
-        body = embody(conception.body_json, conception.brain_json, self.config.brain)
+        body = embody(conception.genotype, conception.development)
         if not body.plan.active_joints:
             raise EmbodimentError("brain: the body has no active joint")
         born = body.born_parameters()
+        body_json, brain_json = conception.genotype_json
         resident = Resident(
             id=conception.id, parents=conception.parents, origin=origin, born_s=self.time_s,
-            body_json=conception.body_json, brain_json=conception.brain_json, plan=body.plan,
+            body_json=body_json, brain_json=brain_json, plan=body.plan,
             brain=body.brain, born_candidate=born, descriptors=describe(body.plan),
         )
         if self.config.experiment.inheritance == "darwinian":
@@ -350,8 +364,8 @@ class Arena:
         try:
             setup = make_infancy_learner(
                 self.config.infancy.learner, body.brain,
-                rng=self.rng(conception.id, Purpose.LEARNER),
-                start_rng=self.rng(conception.id, Purpose.LEARNER_START), x0=born,
+                rng=self.rng(conception.id, ArenaStream.LEARNER),
+                start_rng=self.rng(conception.id, ArenaStream.LEARNER_START), x0=born,
                 options=dict(self.config.infancy.options),
                 evaluations=self.config.infancy.evaluations,
             )
@@ -366,6 +380,7 @@ class Arena:
 
     def kill(self, resident_id: int, cause: str) -> None:
         resident = self.residents.pop(resident_id)
+        del self.state.heritage[resident_id]
         self.world.remove(resident_id)
         self.state.deaths += 1
         detail = {"cause": cause, "age_s": resident.age_s(self.time_s), "fitness": resident.fitness}
@@ -436,18 +451,6 @@ def arena_settings(config: ArenaConfig) -> ArenaSettings:
     return ArenaSettings(size_m=a.size_m, tipped_s=a.tipped_s, episode=episode)
 
 
-def _as_row(resident: Resident) -> IndividualRow:
-    """A resident as the breeder's parent record."""
-    return IndividualRow(
-        id=resident.id, generation=0, slot=resident.id, parents=resident.parents, born_at=0.0,
-        finished_at=0.0, body_genome=resident.body_json, brain_genome=resident.brain_json,
-        learned_brain=resident.learned_json or resident.brain_json, fitness=resident.fitness,
-        initial_fitness=resident.infancy_fitness, evaluations=resident.windows,
-        curve=resident.curve(), reason="ok", wall_s=0.0, descriptors=resident.descriptors,
-        terms={},
-    )
-
-
 def _plain(value: Any) -> Any:
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
@@ -460,5 +463,4 @@ def _plain(value: Any) -> Any:
     return value
 
 
-__all__ = ["CENSUS_INTERVAL_S", "Arena", "ArenaObserver", "ArenaState", "Purpose",
-           "arena_settings"]
+__all__ = ["CENSUS_INTERVAL_S", "Arena", "ArenaObserver", "ArenaState", "arena_settings"]

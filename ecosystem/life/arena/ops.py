@@ -11,8 +11,9 @@ from typing import Any, Protocol
 import numpy as np
 
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.life.arena.placement import Placement
+from ecosystem.life.arena.birth_placement import Placement
 from ecosystem.life.arena.resident import Resident
+from ecosystem.life.arena.streams import ArenaStream
 from ecosystem.life.individual import Conception
 
 
@@ -44,8 +45,8 @@ class ArenaOps(Protocol):
         """Take the id of a new conception (a miscarried one uses one too)."""
         ...
 
-    def rng(self, individual_id: int, purpose: int) -> np.random.Generator:
-        """The random stream of ``purpose`` for individual ``individual_id``."""
+    def rng(self, individual_id: int, stream: ArenaStream) -> np.random.Generator:
+        """The random stream ``stream`` of individual ``individual_id``."""
         ...
 
     def conceive_random(self, individual_id: int) -> Conception: ...

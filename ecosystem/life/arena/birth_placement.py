@@ -1,4 +1,5 @@
-"""Where a robot is placed: uniformly within a disc, away from the others, inside the walls.
+"""Where a robot is born in the arena: uniformly within a disc, away from the others, inside the
+walls.
 
 A position is drawn uniformly over the disc of ``radius_m`` around ``centre_xy`` (radius
 ``r * sqrt(u)``, so the density is uniform over the area), and redrawn (up to
