@@ -167,7 +167,8 @@ def live(
     resume: LifeCheckpoint | None = None,
     pause_at: int | None = None,
 ) -> IndividualRow | LifeCheckpoint:
-    """Develop, learn (infancy) and evaluate one individual; the row to store.
+    """Embody (on the body developed at conception), learn (infancy) and evaluate one
+    individual; the row to store.
 
     ``executor`` runs the episodes of each learner batch in parallel (None: in this process).
     With ``pause_at`` the infancy stops at its first checkpoint holding at least that many

@@ -68,7 +68,7 @@ class Ranked(Protocol):
     def fitness(self) -> float: ...
 
 
-R = TypeVar("R", bound=Ranked)
+RankedT = TypeVar("RankedT", bound=Ranked)
 
 
 class Conceiver(Protocol):
@@ -188,22 +188,24 @@ def generation_row(
     )
 
 
-def ranked(rows: Iterable[R]) -> list[R]:
+def ranked(rows: Iterable[RankedT]) -> list[RankedT]:
     """Best first: higher fitness, then older (smaller id)."""
     return sorted(rows, key=lambda row: (-row.fitness, row.id))
 
 
-def best_of(rows: Iterable[R]) -> R:
+def best_of(rows: Iterable[RankedT]) -> RankedT:
     return ranked(rows)[0]
 
 
-def survivors(scheme: str, mu: int, parents: Sequence[R], children: Sequence[R]) -> list[R]:
+def survivors(
+    scheme: str, mu: int, parents: Sequence[RankedT], children: Sequence[RankedT]
+) -> list[RankedT]:
     """The next generation of a generational scheme (``plus`` or ``comma``)."""
     pool = list(children) if scheme == "comma" else [*parents, *children]
     return sorted(ranked(pool)[:mu], key=lambda row: row.id)
 
 
-def dies(death: str, population: Sequence[R]) -> R:
+def dies(death: str, population: Sequence[RankedT]) -> RankedT:
     """Who dies after a steady-state birth: the ``worst`` (ties: oldest) or the ``oldest``."""
     if death == "oldest":
         return min(population, key=lambda row: row.id)

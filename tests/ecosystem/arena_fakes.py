@@ -12,7 +12,10 @@ import numpy as np
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.life.arena.birth_placement import Placement
 from ecosystem.life.arena.resident import ADULT, INFANT, Resident
+from ecosystem.life.arena.streams import ArenaStream
 from ecosystem.life.individual import Conception
+from genome.genotype import Genotype
+from tests.ecosystem.evolve_fakes import NOT_DEVELOPED, fake_body, fake_brain
 
 
 def resident(i: int, *, adult: bool = True, fitness: float = 1.0, born_s: float = 0.0,
@@ -54,12 +57,13 @@ class FakeArena:
         self.next_id += 1
         return self.next_id - 1
 
-    def rng(self, individual_id: int, purpose: int) -> np.random.Generator:
-        return np.random.default_rng((individual_id, purpose))
+    def rng(self, individual_id: int, stream: ArenaStream) -> np.random.Generator:
+        return np.random.default_rng((individual_id, int(stream)))
 
     def _conception(self, i: int, parents: tuple[int, ...]) -> Conception:
+        genotype = Genotype(body=fake_body([0]), brain=fake_brain([0.0]))
         return Conception(id=i, generation=0, slot=i, parents=parents, born_at=0.0,
-                          body_json="{}", brain_json="{}")
+                          genotype=genotype, development=NOT_DEVELOPED)
 
     def conceive_random(self, individual_id: int) -> Conception:
         return self._conception(individual_id, ())

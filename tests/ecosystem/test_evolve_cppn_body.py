@@ -16,11 +16,11 @@ from ecosystem.experiment.config import (
     PopulationConfig,
     config_to_toml,
 )
-from ecosystem.experiment.store import IndividualRow, RunStore
-from ecosystem.life.individual import embody, live
+from ecosystem.experiment.store import RunStore
+from ecosystem.life.individual import develop_body, embody, live
+from ecosystem.life.inheritance import Parent
 from ecosystem.life.population import evolve
 from ecosystem.life.reproduction import Breeder
-from genome.body_encoding import any_body_from_json
 from genome.cppn_body import CppnBodyGenome
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,16 +40,6 @@ def cppn_config(
     )
 
 
-def _row(conception, fitness: float) -> IndividualRow:  # type: ignore[no-untyped-def]
-    return IndividualRow(
-        id=conception.id, generation=conception.generation, slot=conception.slot,
-        parents=conception.parents, born_at=0.0, finished_at=0.0,
-        body_genome=conception.body_json, brain_genome=conception.brain_json,
-        learned_brain=conception.brain_json, fitness=fitness, initial_fitness=fitness,
-        evaluations=1, curve=(fitness,), reason="ok", wall_s=0.0, descriptors={}, terms={},
-    )
-
-
 @pytest.mark.parametrize("brain", BRAIN_NAMES)
 @pytest.mark.parametrize("inheritance", ["darwinian", "lamarckian"])
 def test_breeder_conceives_mobile_cppn_bodies_that_embody_with_every_brain(
@@ -57,25 +47,18 @@ def test_breeder_conceives_mobile_cppn_bodies_that_embody_with_every_brain(
 ) -> None:
     config = cppn_config(brain, inheritance)
     breeder = Breeder(config=config)
-    parents = [_row(breeder.conceive_random(individual_id=i, generation=0, slot=i), float(i))
-               for i in range(3)]
+    founders = [breeder.conceive_random(individual_id=i, generation=0, slot=i) for i in range(3)]
+    parents = [Parent(id=c.id, genotype=c.genotype, fitness=float(c.id)) for c in founders]
     child = breeder.conceive_child(parents, individual_id=3, generation=1, slot=0)
-    assert child == dataclasses.replace(
-        breeder.conceive_child(parents, individual_id=3, generation=1, slot=0),
-        born_at=child.born_at,
-    )
-    for conception in (*[_conception_of(p) for p in parents], child):
-        body = any_body_from_json(conception.body_json)
+    again = breeder.conceive_child(parents, individual_id=3, generation=1, slot=0)
+    assert child == dataclasses.replace(again, born_at=child.born_at)
+    assert child.genotype_json == again.genotype_json
+    for conception in (*founders, child):
+        body = conception.genotype.body
         assert isinstance(body, CppnBodyGenome)
         assert body.limits.max_modules == config.body.max_modules
-        assert embody(conception.body_json, conception.brain_json, config.brain).plan.active_joints
-
-
-def _conception_of(row: IndividualRow):  # type: ignore[no-untyped-def]
-    from ecosystem.life.individual import Conception
-
-    return Conception(id=row.id, generation=row.generation, slot=row.slot, parents=row.parents,
-                      born_at=0.0, body_json=row.body_genome, brain_json=row.brain_genome)
+        assert embody(conception.genotype, conception.development).plan.active_joints
+        assert embody(conception.genotype, develop_body(body, config.brain)).plan.active_joints
 
 
 def test_a_short_cppn_body_evolution_improves_its_best(tmp_path: Path) -> None:

@@ -12,7 +12,7 @@ import pytest
 from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
 from ecosystem.experiment.store import IndividualRow, RunStore, StoreError
 from ecosystem.life.population import dies, diversity, evolve, survivors, total_births
-from tests.ecosystem.evolve_fakes import FakeConceiver, fake_live, fake_signature
+from tests.ecosystem.evolve_fakes import FakeConceiver, fake_body, fake_live, fake_signature
 
 
 def small_config(scheme: str = "plus", inheritance: str = "lamarckian") -> EvolveConfig:
@@ -152,9 +152,9 @@ def test_selection_rules() -> None:
 
 
 def test_diversity_is_zero_for_clones_and_one_for_disjoint_bodies() -> None:
-    clones = [row(1, 0.0), dataclasses.replace(row(2, 0.0), body_genome="[1]")]
-    assert diversity(clones, fake_signature) == 0.0
-    assert diversity([row(1, 0.0), row(2, 0.0)], fake_signature) == 1.0
+    assert diversity([fake_body([1, 2]), fake_body([1, 2])], fake_signature) == 0.0
+    assert diversity([fake_body([1, 2]), fake_body([2, 1])], fake_signature) == 1.0
+    assert diversity([fake_body([1, 2]), fake_body([1, 3])], fake_signature) == 1.0 - 1.0 / 3.0
 
 
 def test_random_streams_are_seed_sequence_spawns_per_generation_slot_and_subsystem() -> None:

@@ -3,30 +3,24 @@
 from __future__ import annotations
 
 import dataclasses
-import json
-import time
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from bodies.library import reference_genome
 from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
 from ecosystem.experiment.store import IndividualRow, RunStore
 from ecosystem.life.individual import Conception
 from ecosystem.life.parallel_lives import expected_cost
 from ecosystem.life.population import evolve
-from genome.body_encoding import any_body_to_json
-from tests.ecosystem.evolve_fakes import fake_live, fake_signature
+from tests.ecosystem.evolve_fakes import fake_live, fake_signature, reference_conception
 
-BODIES = {1: "snake", 2: "gecko", 3: "[not a body]", 4: "spider"}
-"""Slot -> body: snake (8 active joints, 17 modules), gecko (6, 13), spider (8, 17)."""
+BODIES = {1: "snake", 2: "gecko", 3: None, 4: "spider"}
+"""Id -> body: snake (8 active joints, 17 modules), gecko (6, 13), none (a body that does not
+develop), spider (8, 17)."""
 
 
 def _conception(individual_id: int) -> Conception:
-    name = BODIES[individual_id]
-    body = name if name.startswith("[") else any_body_to_json(reference_genome(name))
-    return Conception(id=individual_id, generation=0, slot=individual_id - 1, parents=(),
-                      born_at=time.time(), body_json=body, brain_json=json.dumps([0.1, 0.2, 0.3]))
+    return reference_conception(individual_id, BODIES[individual_id])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -38,11 +32,6 @@ class ReferenceBodies:
 
     def conceive_child(self, *args: Any, **kwargs: Any) -> Conception:
         raise AssertionError("no children in a run of generation 0 only")
-
-
-def live_with_fake_fitness(conception: Conception, *args: Any, **kwargs: Any) -> IndividualRow:
-    """The fakes' analytic life, whatever the body."""
-    return fake_live(dataclasses.replace(conception, body_json="[0, 0, 0]"), *args, **kwargs)
 
 
 class OrderRecordingPool(ThreadPoolExecutor):
@@ -62,7 +51,7 @@ def _run(directory: Path, executor: ThreadPoolExecutor | None) -> list[Individua
     config = dataclasses.replace(base, population=PopulationConfig(mu=4, offspring=4,
                                                                    generations=0))
     with RunStore.create(directory, config_toml=config_to_toml(config)) as store:
-        evolve(config, store, conceiver=ReferenceBodies(), live=live_with_fake_fitness,
+        evolve(config, store, conceiver=ReferenceBodies(), live=fake_live,
                executor=executor, signature=fake_signature)
         return store.individuals()
 

@@ -11,23 +11,23 @@ from bodies.library import reference_genome, reference_plan
 from brains import make_brain
 from ecosystem.experiment.config import BrainConfig, InfancyConfig, Inheritance, default_episode
 from ecosystem.life import batch_evaluator, evaluation
-from ecosystem.life.individual import Conception, LifeSettings, live
+from ecosystem.life.individual import Conception, LifeSettings, develop_body, live
 from ecosystem.sim.episode import EpisodeSettings
 from ecosystem.sim.errors import SimError
-from genome.brain_genome import brain_genome_to_json
-from genome.serialize import body_to_json
+from genome.genotype import Genotype
 
 
 def gecko_conception() -> Conception:
     brain = make_brain("cpg", reference_plan("gecko"))
+    body = reference_genome("gecko")
     return Conception(
         id=1,
         generation=0,
         slot=0,
         parents=(),
         born_at=0.0,
-        body_json=body_to_json(reference_genome("gecko")),
-        brain_json=brain_genome_to_json(brain.random_genome(np.random.default_rng(0))),
+        genotype=Genotype(body=body, brain=brain.random_genome(np.random.default_rng(0))),
+        development=develop_body(body, BrainConfig()),
     )
 
 

@@ -10,9 +10,10 @@ import pytest
 from brains.direct import DirectBrain
 from ecosystem.experiment.config import ConfigError
 from ecosystem.experiment.store import IndividualRow
-from ecosystem.life.inheritance import check_mode, inherited_brain_json
-from genome.brain_genome import brain_genome_from_json as brain_from_json
+from ecosystem.life.inheritance import Parent, check_mode, parent_from_row, passes_on_learning
+from genome.brain_genome import BrainGenome
 from genome.brain_genome import brain_genome_to_json as brain_to_json
+from genome.genotype import Genotype
 from genome.vector import VectorGenome
 
 
@@ -46,6 +47,7 @@ def test_matched_joints_keep_the_inherited_values_and_new_joints_start_fresh() -
 
 
 def row(born: str, learned: str) -> IndividualRow:
+    """A stored individual whose learned brain genome is the JSON text ``learned``."""
     return IndividualRow(
         id=1, generation=0, slot=0, parents=(), born_at=0.0, finished_at=0.0, body_genome="{}",
         brain_genome=born, learned_brain=learned, fitness=1.0, initial_fitness=0.0,
@@ -53,11 +55,25 @@ def row(born: str, learned: str) -> IndividualRow:
     )
 
 
+def stored_parent(born: Genotype, learned: BrainGenome, mode: str) -> Parent:
+    """The individual of genotype ``born`` that learned ``learned``, read back from its row as
+    a parent under ``mode``."""
+    stored = row(brain_to_json(born.brain), brain_to_json(learned))
+    return parent_from_row(stored, born, mode)  # type: ignore[arg-type]
+
+
 def test_modes_pass_on_born_or_learned_genomes() -> None:
-    parent = row("born", "learned")
-    assert inherited_brain_json(parent, "lamarckian") == "learned"
-    assert inherited_brain_json(parent, "baldwinian") == "born"
-    assert inherited_brain_json(parent, "darwinian") == "born"
+    from bodies.library import reference_genome
+
+    born = Genotype(body=reference_genome("gecko"),
+                    brain=VectorGenome.from_arrays(["0/amplitude"], [0.25]))
+    learned = VectorGenome.from_arrays(["0/amplitude"], [0.75])
+    assert stored_parent(born, learned, "lamarckian") == Parent(
+        id=1, genotype=Genotype(body=born.body, brain=learned), fitness=1.0)
+    assert stored_parent(born, learned, "baldwinian") == Parent(id=1, genotype=born, fitness=1.0)
+    assert stored_parent(born, learned, "darwinian") == Parent(id=1, genotype=born, fitness=1.0)
+    assert [passes_on_learning(m) for m in ("lamarckian", "baldwinian", "darwinian")] == [
+        True, False, False]
     with pytest.raises(ConfigError, match="unknown inheritance mode 'lysenko'"):
         check_mode("lysenko")
 
@@ -75,15 +91,12 @@ def evolve_config(brain: str, learner: str, mode: str):  # type: ignore[no-untyp
     })
 
 
-def parent_row(born_json: str, learned_json: str, body_json: str) -> IndividualRow:
-    return dataclasses.replace(row(born_json, learned_json), body_genome=body_json)
-
-
-def direct_parent(seed: int) -> IndividualRow:
+def direct_parent(seed: int, mode: str) -> tuple[Parent, VectorGenome]:
+    """A parent of a random body with a cpg brain under ``mode``, and the brain genome it
+    passes on."""
     from bodies.develop import develop
     from brains import make_brain
     from genome.body import BodyLimits, random_body
-    from genome.serialize import body_to_json
 
     rng = np.random.default_rng(seed)
     while True:
@@ -96,29 +109,27 @@ def direct_parent(seed: int) -> IndividualRow:
     low, high = spec.bounds()
     born = VectorGenome.from_arrays(names, spec.initial_parameters(rng))
     learned = VectorGenome.from_arrays(names, low + (high - low) * rng.random(len(names)))
-    return parent_row(brain_to_json(born), brain_to_json(learned), body_to_json(body))
+    expected = learned if mode == "lamarckian" else born
+    return stored_parent(Genotype(body=body, brain=born), learned, mode), expected
 
 
 @pytest.mark.parametrize("mode", ["lamarckian", "baldwinian"])
 def test_direct_brain_child_inherits_learned_or_born_values_by_joint_name(mode: str) -> None:
     from ecosystem.life.reproduction import Breeder
 
-    parent = direct_parent(seed=4)
+    parent, expected_genome = direct_parent(4, mode)
     breeder = Breeder(config=evolve_config("cpg", "es", mode))
-    expected_genome = brain_from_json(parent.learned_brain if mode == "lamarckian"
-                                      else parent.brain_genome)
-    assert isinstance(expected_genome, VectorGenome)
     expected = expected_genome.as_dict()
     matched_on_other_bodies = 0
     for slot in range(4):
         child = breeder.conceive_child([parent], individual_id=2 + slot, generation=1, slot=slot)
         assert child.parents == (parent.id, parent.id)
-        child_genome = brain_from_json(child.brain_json)
+        child_genome = child.genotype.brain
         assert isinstance(child_genome, VectorGenome)
         genome = child_genome.as_dict()
         shared = set(genome) & set(expected)
         assert all(genome[name] == expected[name] for name in shared)
-        if child.body_json != parent.body_genome:  # a mutated body: mapped by joint name
+        if child.genotype.body != parent.genotype.body:  # a mutated body: mapped by joint name
             matched_on_other_bodies += len(shared)
     assert matched_on_other_bodies > 0
 
@@ -129,7 +140,6 @@ def test_cppn_child_inherits_the_learned_or_born_cppn(mode: str) -> None:
     from brains import CppnBrain, make_brain
     from ecosystem.life.reproduction import Breeder
     from genome.cppn import mutate_cppn, random_cppn
-    from genome.serialize import body_to_json
 
     brain = make_brain("cppn-cpg", reference_plan("spider"))
     assert isinstance(brain, CppnBrain)
@@ -138,8 +148,7 @@ def test_cppn_child_inherits_the_learned_or_born_cppn(mode: str) -> None:
     born = random_cppn(config, rng)
     learned = mutate_cppn(mutate_cppn(born, config, rng), config, rng)
     assert learned != born
-    parent = parent_row(brain_to_json(born), brain_to_json(learned),
-                        body_to_json(reference_genome("spider")))
+    parent = stored_parent(Genotype(body=reference_genome("spider"), brain=born), learned, mode)
     breeder = Breeder(config=evolve_config("cppn-cpg", "neat", mode))
     child = breeder.conceive_child([parent], individual_id=2, generation=1, slot=0)
-    assert brain_from_json(child.brain_json) == (learned if mode == "lamarckian" else born)
+    assert child.genotype.brain == (learned if mode == "lamarckian" else born)

@@ -10,7 +10,6 @@ from typing import Any
 
 import pytest
 
-from bodies.library import reference_genome
 from ecosystem.experiment.store import IndividualRow
 from ecosystem.life.individual import Conception
 from ecosystem.life.life_checkpoint import LifeCheckpoint
@@ -22,19 +21,16 @@ from ecosystem.life.parallel_lives import (
     slots_of,
 )
 from ecosystem.runs.executors import QUEUED_AHEAD, RetryingProcessPool
-from genome.body_encoding import any_body_to_json
+from tests.ecosystem.evolve_fakes import reference_conception
 
-BODIES = {1: "snake", 2: "gecko", 3: "[not a body]"}
+BODIES = {1: "snake", 2: "gecko", 3: None}
 """Expected cost: snake (8 active joints) > gecko (6) > a body that does not develop."""
 SECONDS_PER_EVALUATION = {1: 1.0, 2: 3.0, 3: 0.5}
 BUDGET = 8
 
 
 def _conception(individual_id: int) -> Conception:
-    name = BODIES[individual_id]
-    body = name if name.startswith("[") else any_body_to_json(reference_genome(name))
-    return Conception(id=individual_id, generation=0, slot=individual_id - 1, parents=(),
-                      born_at=0.0, body_json=body, brain_json="[]")
+    return reference_conception(individual_id, BODIES[individual_id])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +43,7 @@ class _Pause:
 def _row(conception: Conception, evaluations: int) -> IndividualRow:
     return IndividualRow(
         id=conception.id, generation=0, slot=conception.slot, parents=(), born_at=0.0,
-        finished_at=0.0, body_genome=conception.body_json, brain_genome="[]",
+        finished_at=0.0, body_genome=conception.genotype_json[0], brain_genome="[]",
         learned_brain="[]", fitness=float(conception.id), initial_fitness=0.0,
         evaluations=evaluations, curve=(0.0,) * evaluations, reason="ok", wall_s=0.0,
         descriptors={}, terms={},
@@ -62,7 +58,7 @@ def fake_part(conception: Conception, resume: LifeCheckpoint | None,
     assert done < end <= BUDGET
     if end == BUDGET:
         return _row(conception, end)
-    return LifeCheckpoint(individual_id=conception.id, body_json=conception.body_json,
+    return LifeCheckpoint(individual_id=conception.id, body_json=conception.genotype_json[0],
                           brain_json="[]", infancy=_Pause(end),  # type: ignore[arg-type]
                           wall_s=end * SECONDS_PER_EVALUATION[conception.id])
 
