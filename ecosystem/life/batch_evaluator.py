@@ -1,9 +1,9 @@
 """The batch evaluator of an infancy: one episode per candidate, in parallel, results in order.
 
-:class:`ExecutorBatchEvaluator` is the :data:`~ecosystem.life.learning.BatchEvaluator` that
-:func:`ecosystem.life.infancy.learn` hands the learning loop: it ships every candidate of a batch
-as an :class:`~ecosystem.life.evaluation.EvaluationTask` to an executor and reports progress after
-each finished episode.
+:class:`ExecutorBatchEvaluator` is the :data:`~ecosystem.life.infancy.BatchEvaluator` that
+:func:`ecosystem.life.infancy.learn_part` hands the episodic driver: it ships every candidate of a
+batch as an :class:`~ecosystem.life.evaluation.EvaluationTask` to an executor, reports progress
+after each finished episode and returns the episodes' outcomes in the candidates' order.
 """
 
 from __future__ import annotations
@@ -29,7 +29,8 @@ class LearningProgress:
     """Best fitness among the evaluations finished so far (``-inf`` before the first)."""
 
 
-ProgressCallback = Callable[[LearningProgress], None]
+LearningProgressCallback = Callable[[LearningProgress], None]
+"""Hears of every finished evaluation of an infancy."""
 
 
 class ExecutorBatchEvaluator:
@@ -43,9 +44,8 @@ class ExecutorBatchEvaluator:
     for each (bit-identical to fresh worlds), which :meth:`close` disconnects (``with
     contextlib.closing(evaluator)``); a worker keeps one for all its episodes
     (:func:`~ecosystem.life.evaluation.evaluate_in_kept_world`). ``progress`` is called after
-    every finished episode. The outcome of the best episode so far (first wins ties, like
-    :func:`run_learning`) is kept in :attr:`best_outcome`; a resumed infancy passes the best so
-    far as ``best_fitness`` and ``best_outcome``.
+    every finished episode (in the order they finish); a resumed infancy passes the evaluations
+    done so far as ``done`` and their best fitness as ``best_fitness``.
     """
 
     def __init__(
@@ -55,11 +55,10 @@ class ExecutorBatchEvaluator:
         episode: EpisodeSettings,
         *,
         executor: Executor | None = None,
-        progress: ProgressCallback | None = None,
+        progress: LearningProgressCallback | None = None,
         total: int,
         done: int = 0,
         best_fitness: float = float("-inf"),
-        best_outcome: Outcome | None = None,
     ) -> None:
         self.plan, self.brain, self.episode = plan, brain, episode
         self.executor = executor
@@ -67,8 +66,6 @@ class ExecutorBatchEvaluator:
         self.total = total
         self.done = done
         self.best_fitness_seen = best_fitness
-        self.best_outcome: Outcome | None = best_outcome
-        self._best_outcome_fitness = best_fitness
         self._world: World | None = None
 
     def close(self) -> None:
@@ -82,7 +79,8 @@ class ExecutorBatchEvaluator:
             self._world = World(self.episode.world, timestep_s=self.episode.timestep_s)
         return self._world
 
-    def __call__(self, candidates: Sequence[Candidate]) -> list[float]:
+    def __call__(self, candidates: Sequence[Candidate]) -> list[Outcome]:
+        """The outcome of one episode per candidate, in order."""
         tasks = [
             EvaluationTask(plan=self.plan, brain=self.brain, parameters=c, episode=self.episode)
             for c in candidates
@@ -95,8 +93,7 @@ class ExecutorBatchEvaluator:
         else:
             futures = [self.executor.submit(evaluate_in_kept_world, task) for task in tasks]
             outcomes = self._collect(futures)
-        self._keep_best(outcomes)
-        return [float(o.fitness) for o in outcomes]
+        return outcomes
 
     def _collect(self, futures: list[Future[Outcome]]) -> list[Outcome]:
         for future in as_completed(futures):
@@ -115,11 +112,5 @@ class ExecutorBatchEvaluator:
                 )
             )
 
-    def _keep_best(self, outcomes: Sequence[Outcome]) -> None:
-        for outcome in outcomes:
-            first = self.best_outcome is None and self._best_outcome_fitness == float("-inf")
-            if first or outcome.fitness > self._best_outcome_fitness:
-                self.best_outcome, self._best_outcome_fitness = outcome, float(outcome.fitness)
 
-
-__all__ = ["ExecutorBatchEvaluator", "LearningProgress", "ProgressCallback"]
+__all__ = ["ExecutorBatchEvaluator", "LearningProgress", "LearningProgressCallback"]

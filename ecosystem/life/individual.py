@@ -242,8 +242,9 @@ def _learned(
     resume: LifeCheckpoint | None,
     pause_at: int | None,
 ) -> IndividualRow | LifeCheckpoint:
-    from ecosystem.life.infancy import InfancyPause, learn_part
+    from ecosystem.life.infancy import learn_part
     from ecosystem.life.learner_setup import make_infancy_learner
+    from ecosystem.life.learning import InfancyCheckpoint
 
     try:
         setup = make_infancy_learner(
@@ -270,7 +271,7 @@ def _learned(
         resume=resume.infancy if resume is not None else None,
         pause_at=pause_at if pause_at is not None else settings.infancy.evaluations,
     )
-    if isinstance(result, InfancyPause):
+    if isinstance(result, InfancyCheckpoint):
         body_json, brain_json = conception.genotype_json
         return LifeCheckpoint(
             individual_id=conception.id,

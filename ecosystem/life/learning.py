@@ -1,38 +1,34 @@
-"""The learning loop of an infancy: ask a batch, evaluate it, tell the fitness, to an exact budget.
+"""The rules of learning inside a life, written once: one ask/tell learner, an exact budget.
 
-:func:`run_learning` drives any ask/tell learner (``learners``, maximizing) with any batch
-evaluation function: episodes in :func:`ecosystem.life.infancy.learn`, cheap analytic functions
-in the tests.
+:class:`LearningEngine` is the bookkeeping both ways of learning in a life share. It asks the
+learner (``learners``, maximizing) for a batch, says which candidates run next
+(:meth:`~LearningEngine.next_candidates`), records what each one earned
+(:meth:`~LearningEngine.record`) and tells the learner, by four rules (all deterministic,
+independent of the executor and of the number of workers):
 
-Rules of the loop (all deterministic, independent of the executor and of the number of workers):
+* **The born candidate first.** ``initial`` (the candidate the body is born with, e.g. the
+  learner's ``x0``) is evaluation number 1; it runs together with the first batch, and is not
+  told to the learner (it did not ask for it), though it counts towards the budget. If the
+  learner's first candidate *is* ``initial`` (some learners start by evaluating their ``x0``),
+  it runs once, as the learner's. Without an ``initial`` (a CPPN learner without a seed genome),
+  the first candidate of the learner's first batch is the initial one.
+* **Exact budget.** Exactly ``budget`` candidates run, in the order the learner asked for them;
+  the curve lists each one's fitness in that order.
+* **A cut last batch is recorded, not told.** When the learner's batch holds more candidates
+  than the budget has left, only the first ones run; they enter the curve and may become the
+  best, but the batch is not told (learners such as CMA-ES cannot take part of a population), so
+  the learner's own state stays at its last full batch.
+* **First best wins.** The best is the highest fitness of all evaluations, ``initial`` and a cut
+  batch included; of equals, the first.
 
-* **Order.** A batch is evaluated in parallel, but results are collected in the order the learner
-  asked for them; the curve lists every evaluation's fitness in that order.
-* **The born brain first.** ``initial`` (the candidate the body is born with, e.g. the learner's
-  ``x0``) is evaluation number 1 and its fitness is ``initial_fitness``. It is evaluated together
-  with the first batch. If the learner's first candidate *is* ``initial`` (some learners start by
-  evaluating their ``x0``), it is not evaluated twice. The separate evaluation of ``initial``
-  counts towards the budget but is not told to the learner (it did not ask for it). Without an
-  ``initial`` (a CPPN learner without a seed genome), the first candidate of the learner's first
-  batch is the initial one.
-* **Exact budget.** When the learner's batch holds more candidates than the budget has left, only
-  the first ones are evaluated (they enter the curve and may become the best) and that truncated
-  batch is **not told** to the learner: learners such as CMA-ES cannot take part of a population.
-  So the learner's own state stays at the last full batch.
-* **Best.** ``best_fitness`` / ``best_parameters`` are the best over all evaluations, tracked here
-  (the first one wins ties), so they include ``initial`` and a truncated last batch.
-* **Resuming.** After every told batch the loop hands an :class:`InfancyCheckpoint` (the learner's
-  saved state, the curve so far, the best so far, wall time) to the ``checkpoint`` callback.
-  ``run_learning(..., resume=checkpoint)`` continues from it with the restored learner and gives
-  the same result as a run that was never interrupted. :func:`learn_until` stops at the first
-  checkpoint at or after ``pause_at`` evaluations and returns it, so a caller can store it and
-  go on later (a population run stores them in its run store: :mod:`ecosystem.life.population`).
+Two drivers run it: episodic infancy (:mod:`ecosystem.life.infancy`: a fresh episode per
+candidate, a batch evaluated by workers through an executor, paused and resumed between batches
+through an :class:`InfancyCheckpoint`) and window learning (:mod:`ecosystem.life.windows`: each
+candidate runs one window of one persistent life, as in the arena and on the LocoKit robot).
 """
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -42,18 +38,17 @@ from brains.base import Candidate
 from learners.base import Learner, LearnerError, load_state, save_state
 
 if TYPE_CHECKING:
-    from ecosystem.sim.episode import Outcome
-
-BatchEvaluator = Callable[[Sequence[Candidate]], Sequence[float]]
-"""Maps a batch of candidates to one fitness each, in order."""
+    from ecosystem.sim.outcome import Outcome
 
 
 @dataclass(frozen=True, kw_only=True)
 class InfancyCheckpoint:
-    """The state of an infancy between two batches: enough to resume it exactly.
+    """A learning life paused between two batches: enough to resume it exactly.
 
-    ``learner_state`` is :func:`learners.base.save_state` of the learner after its last tell.
-    Picklable, so a caller may keep it (population runs keep it in their run store).
+    ``learner_state`` is :func:`learners.base.save_state` of the learner after its last tell;
+    ``best_outcome`` the episode of the best evaluation (None without episodes); ``wall_s`` the
+    wall-clock time of the learning so far, in seconds. Picklable, so a caller may keep it
+    (population runs keep it in their run store: :mod:`ecosystem.life.life_checkpoint`).
     """
 
     learner_name: str
@@ -63,6 +58,7 @@ class InfancyCheckpoint:
     initial_fitness: float
     best_parameters: Candidate | None
     best_fitness: float
+    best_outcome: Outcome | None
     wall_s: float
 
     @property
@@ -72,11 +68,11 @@ class InfancyCheckpoint:
 
 @dataclass(frozen=True, kw_only=True)
 class LearningResult:
-    """The outcome of one infancy.
+    """The outcome of one learning life.
 
     ``curve[i]`` is the fitness of evaluation ``i`` (in the order the learner asked; ``curve[0]``
     is ``initial_fitness``); ``wall_s`` is the wall-clock time of the learning in seconds,
-    summed over resumed sessions.
+    summed over resumed parts.
     """
 
     learner: str
@@ -87,8 +83,7 @@ class LearningResult:
     curve: tuple[float, ...]
     wall_s: float
     best_outcome: Outcome | None = field(default=None, compare=False)
-    """The episode of the best evaluation (None from :func:`run_learning`, or after a resume whose
-    best was found before the interruption)."""
+    """The episode of the best evaluation (None when the evaluations are not episodes)."""
 
     @property
     def evaluations(self) -> int:
@@ -102,65 +97,6 @@ def check_budget(evaluations: int) -> int:
     return int(evaluations)
 
 
-@dataclass(kw_only=True)
-class _Tracker:
-    """Mutable bookkeeping of one learning loop: the curve and the best so far."""
-
-    total: int
-    curve: list[float] = field(default_factory=list)
-    initial_parameters: Candidate | None = None
-    initial_fitness: float = float("nan")
-    best_parameters: Candidate | None = None
-    best_fitness: float = float("-inf")
-    best_index: int = -1
-    previous_wall_s: float = 0.0
-
-    @property
-    def remaining(self) -> int:
-        return self.total - len(self.curve)
-
-    def record(self, candidates: Sequence[Candidate], fitness: Sequence[float]) -> None:
-        for candidate, value in zip(candidates, fitness, strict=True):
-            value = float(value)
-            if not self.curve:
-                self.initial_parameters, self.initial_fitness = candidate, value
-            if value > self.best_fitness or self.best_index < 0:
-                self.best_parameters, self.best_fitness = candidate, value
-                self.best_index = len(self.curve)
-            self.curve.append(value)
-
-    def checkpoint(self, learner: Learner, started: float) -> InfancyCheckpoint:
-        return InfancyCheckpoint(
-            learner_name=learner.name,
-            learner_state=save_state(learner),
-            curve=tuple(self.curve),
-            initial_parameters=self.initial_parameters,
-            initial_fitness=self.initial_fitness,
-            best_parameters=self.best_parameters,
-            best_fitness=self.best_fitness,
-            wall_s=self.previous_wall_s + time.perf_counter() - started,
-        )
-
-    @classmethod
-    def resumed(cls, total: int, checkpoint: InfancyCheckpoint) -> _Tracker:
-        if checkpoint.evaluations > total:
-            raise LearnerError(
-                f"cannot resume: the checkpoint already holds {checkpoint.evaluations} "
-                f"evaluations, more than the budget of {total}"
-            )
-        curve = list(checkpoint.curve)
-        return cls(
-            total=total,
-            curve=curve,
-            initial_parameters=checkpoint.initial_parameters,
-            initial_fitness=checkpoint.initial_fitness,
-            best_parameters=checkpoint.best_parameters,
-            best_fitness=checkpoint.best_fitness,
-            best_index=curve.index(checkpoint.best_fitness) if curve else -1,
-            previous_wall_s=checkpoint.wall_s,
-        )
-
-
 def same_candidate(a: Candidate, b: Candidate) -> bool:
     """True if two candidates are the same parameters (vectors: equal entries)."""
     if isinstance(a, np.ndarray | list | tuple) or isinstance(b, np.ndarray | list | tuple):
@@ -169,118 +105,141 @@ def same_candidate(a: Candidate, b: Candidate) -> bool:
     return a is b or bool(a == b)
 
 
-def restore_learner(learner: Learner, checkpoint: InfancyCheckpoint) -> Learner:
-    """The learner saved in ``checkpoint``; LearnerError if it is not the kind of ``learner``."""
-    if checkpoint.learner_name != learner.name:
-        raise LearnerError(
-            f"cannot resume: the checkpoint is of learner {checkpoint.learner_name!r}, "
-            f"not {learner.name!r}"
-        )
-    return load_state(checkpoint.learner_state)
+@dataclass(kw_only=True, eq=False)
+class LearningEngine:
+    """One learner on a budget of evaluations, by the rules of the module doc (mutable,
+    picklable: a life's checkpoint may hold it whole, even in the middle of a batch)."""
 
+    learner: Learner
+    budget: int
+    initial: Candidate | None = None
+    curve: list[float] = field(default_factory=list)
+    initial_parameters: Candidate | None = None
+    initial_fitness: float = float("nan")
+    best_parameters: Candidate | None = None
+    best_fitness: float = float("-inf")
+    best_outcome: Outcome | None = None
+    _batch: list[Candidate] = field(default_factory=list)
+    """The learner's last asked batch, told once all of its candidates have run."""
+    _batch_fitness: list[float] = field(default_factory=list)
+    _queue: list[tuple[Candidate, bool]] = field(default_factory=list)
+    """Candidates still to run, each with whether it is a member of the asked batch."""
 
-def run_learning(
-    learner: Learner,
-    evaluate_batch: BatchEvaluator,
-    *,
-    evaluations: int,
-    initial: Candidate | None = None,
-    resume: InfancyCheckpoint | None = None,
-    checkpoint: Callable[[InfancyCheckpoint], None] | None = None,
-) -> LearningResult:
-    """The ask/evaluate/tell loop with an exact budget (rules in the module doc).
+    def __post_init__(self) -> None:
+        self.budget = check_budget(self.budget)
 
-    ``evaluate_batch`` maps a list of candidates to their fitness, in order. ``initial`` is the
-    born parameters (evaluated first; None: the learner's first candidate).
-    """
-    result = _learning_loop(learner, evaluate_batch, evaluations=evaluations, initial=initial,
-                            resume=resume, checkpoint=checkpoint, pause_at=None)
-    assert isinstance(result, LearningResult)  # never paused without pause_at
-    return result
+    @property
+    def done(self) -> bool:
+        """True once the budget is spent."""
+        return len(self.curve) >= self.budget
 
+    @property
+    def between_batches(self) -> bool:
+        """True when every candidate asked so far has run (and a full batch was told)."""
+        return not self._queue
 
-def learn_until(
-    learner: Learner,
-    evaluate_batch: BatchEvaluator,
-    *,
-    evaluations: int,
-    pause_at: int,
-    initial: Candidate | None = None,
-    resume: InfancyCheckpoint | None = None,
-) -> LearningResult | InfancyCheckpoint:
-    """:func:`run_learning` that stops at the first checkpoint holding at least ``pause_at``
-    evaluations and returns it (the result instead if the budget is spent first).
+    def next_candidates(self) -> list[Candidate]:
+        """The candidates still to run of the current batch, in order; asks the learner for a
+        new batch when none are left. LearnerError once the budget is spent."""
+        if self.done:
+            raise LearnerError("the evaluation budget is spent")
+        if not self._queue:
+            self._ask()
+        return [candidate for candidate, _ in self._queue]
 
-    ``learn_until(..., resume=that_checkpoint, pause_at=later)`` goes on from it: a chain of
-    calls gives exactly the result of one uninterrupted :func:`run_learning`.
-    """
-    return _learning_loop(learner, evaluate_batch, evaluations=evaluations, initial=initial,
-                          resume=resume, checkpoint=None, pause_at=pause_at)
+    def record(self, fitness: float, outcome: Outcome | None = None) -> None:
+        """What the next candidate of :meth:`next_candidates` earned (``outcome``: its episode,
+        kept if it is the best); tells the learner once its whole batch has run."""
+        if not self._queue:
+            raise LearnerError("no candidate is waiting for its fitness")
+        candidate, member = self._queue.pop(0)
+        value = float(fitness)
+        if not self.curve:
+            self.initial_parameters, self.initial_fitness = candidate, value
+        if value > self.best_fitness or not self.curve:
+            self.best_parameters, self.best_fitness = candidate, value
+            self.best_outcome = outcome
+        self.curve.append(value)
+        if member:
+            self._batch_fitness.append(value)
+            if len(self._batch_fitness) == len(self._batch):
+                self.learner.tell(self._batch, self._batch_fitness)
+                self._batch, self._batch_fitness = [], []
 
-
-def _learning_loop(
-    learner: Learner,
-    evaluate_batch: BatchEvaluator,
-    *,
-    evaluations: int,
-    initial: Candidate | None,
-    resume: InfancyCheckpoint | None,
-    checkpoint: Callable[[InfancyCheckpoint], None] | None,
-    pause_at: int | None,
-) -> LearningResult | InfancyCheckpoint:
-    total = check_budget(evaluations)
-    started = time.perf_counter()
-    if resume is not None:
-        learner = restore_learner(learner, resume)
-        tracker = _Tracker.resumed(total, resume)
-    else:
-        tracker = _Tracker(total=total)
-    while tracker.remaining > 0:
-        batch = list(learner.ask())
+    def _ask(self) -> None:
+        batch = list(self.learner.ask())
         if not batch:
-            raise LearnerError(f"learner {learner.name!r} asked an empty batch")
-        extra = _initial_to_prepend(tracker, batch, initial)
-        left = tracker.remaining - len(extra)
-        evaluated = batch[:left]
-        fitness = [float(f) for f in evaluate_batch(extra + evaluated)]
-        tracker.record(extra + evaluated, fitness)
-        if len(evaluated) < len(batch):
-            break  # truncated last batch: recorded, not told (see the module doc)
-        learner.tell(batch, fitness[len(extra) :])
-        if checkpoint is not None:
-            checkpoint(tracker.checkpoint(learner, started))
-        if pause_at is not None and tracker.remaining > 0 and len(tracker.curve) >= pause_at:
-            return tracker.checkpoint(learner, started)
-    final = tracker.checkpoint(learner, started)
-    if final.best_parameters is None or final.initial_parameters is None:
-        raise LearnerError("the learning loop ended without an evaluation")
-    return LearningResult(
-        learner=learner.name,
-        best_parameters=final.best_parameters,
-        best_fitness=final.best_fitness,
-        initial_parameters=final.initial_parameters,
-        initial_fitness=final.initial_fitness,
-        curve=final.curve,
-        wall_s=final.wall_s,
-    )
+            raise LearnerError(f"learner {self.learner.name!r} asked an empty batch")
+        queue = [(candidate, True) for candidate in batch]
+        initial = self.initial
+        if not self.curve and initial is not None and not same_candidate(batch[0], initial):
+            queue.insert(0, (initial, False))  # the born candidate first, not told
+        left = self.budget - len(self.curve)
+        self._batch, self._batch_fitness, self._queue = batch, [], queue[:left]
 
+    def checkpoint(self, *, wall_s: float) -> InfancyCheckpoint:
+        """The engine between two batches as a checkpoint; ``wall_s``: the learning's wall time
+        so far (s). LearnerError in the middle of a batch."""
+        if not self.between_batches:
+            raise LearnerError("a learning life can only be checkpointed between two batches")
+        return InfancyCheckpoint(
+            learner_name=self.learner.name,
+            learner_state=save_state(self.learner),
+            curve=tuple(self.curve),
+            initial_parameters=self.initial_parameters,
+            initial_fitness=self.initial_fitness,
+            best_parameters=self.best_parameters,
+            best_fitness=self.best_fitness,
+            best_outcome=self.best_outcome,
+            wall_s=wall_s,
+        )
 
-def _initial_to_prepend(
-    tracker: _Tracker, batch: list[Candidate], initial: Candidate | None
-) -> list[Candidate]:
-    """``[initial]`` on the first batch unless it is absent or the learner's first candidate."""
-    if tracker.curve or initial is None or same_candidate(batch[0], initial):
-        return []
-    return [initial]
+    @classmethod
+    def resumed(cls, checkpoint: InfancyCheckpoint, *, learner: Learner,
+                budget: int) -> LearningEngine:
+        """The engine ``checkpoint`` saved, with its learner restored; LearnerError if that is
+        not of the kind of ``learner`` or the checkpoint holds more than ``budget``."""
+        if checkpoint.learner_name != learner.name:
+            raise LearnerError(
+                f"cannot resume: the checkpoint is of learner {checkpoint.learner_name!r}, "
+                f"not {learner.name!r}"
+            )
+        if checkpoint.evaluations > budget:
+            raise LearnerError(
+                f"cannot resume: the checkpoint already holds {checkpoint.evaluations} "
+                f"evaluations, more than the budget of {budget}"
+            )
+        return cls(
+            learner=load_state(checkpoint.learner_state),
+            budget=budget,
+            curve=list(checkpoint.curve),
+            initial_parameters=checkpoint.initial_parameters,
+            initial_fitness=checkpoint.initial_fitness,
+            best_parameters=checkpoint.best_parameters,
+            best_fitness=checkpoint.best_fitness,
+            best_outcome=checkpoint.best_outcome,
+        )
+
+    def result(self, *, wall_s: float) -> LearningResult:
+        """The result once the budget is spent; ``wall_s``: the learning's wall time (s)."""
+        if not self.done or self.best_parameters is None or self.initial_parameters is None:
+            raise LearnerError("the learning life has not spent its budget yet")
+        return LearningResult(
+            learner=self.learner.name,
+            best_parameters=self.best_parameters,
+            best_fitness=self.best_fitness,
+            initial_parameters=self.initial_parameters,
+            initial_fitness=self.initial_fitness,
+            curve=tuple(self.curve),
+            wall_s=wall_s,
+            best_outcome=self.best_outcome,
+        )
 
 
 __all__ = [
-    "BatchEvaluator",
     "InfancyCheckpoint",
+    "LearningEngine",
     "LearningResult",
     "check_budget",
-    "learn_until",
-    "restore_learner",
-    "run_learning",
     "same_candidate",
 ]

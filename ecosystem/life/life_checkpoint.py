@@ -16,7 +16,7 @@ import time
 from dataclasses import dataclass
 
 from ecosystem.experiment.store import CheckpointRow, StoreError
-from ecosystem.life.infancy import InfancyPause
+from ecosystem.life.learning import InfancyCheckpoint
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -27,7 +27,7 @@ class LifeCheckpoint:
     individual_id: int
     body_json: str
     brain_json: str
-    infancy: InfancyPause
+    infancy: InfancyCheckpoint
     wall_s: float
 
     @property

@@ -8,7 +8,7 @@ import pytest
 
 from bodies.library import reference_plan
 from brains.ca_tables import always_advance_table
-from ecosystem.life.online import live_online
+from ecosystem.life.persistent_life import live_windows
 from ecosystem.life.windows import WindowLearning
 from ecosystem.sim.episode import EpisodeSettings, Simulation, run_episode
 from ecosystem.studies.hexapod.walking import (
@@ -65,8 +65,8 @@ def test_window_learning_is_an_online_learner_of_the_same_loop(plan):
     learning = WindowLearning(learner=ga, budget=4)
     assert isinstance(learning, OnlineLearner)
     with Simulation(plan, EpisodeSettings(settle_s=0.2)) as simulation:
-        windows = live_online(simulation, learning, window_s=1.0,
-                              controller_for=brain.controller_for)
+        windows = live_windows(simulation, learning, window_s=1.0,
+                               controller_for=brain.controller_for)
     assert windows == 4 and len(learning.curve) == 4
     assert ga.generation == 2  # 3 random tables, then 1 child (2 kept)
 
@@ -74,7 +74,7 @@ def test_window_learning_is_an_online_learner_of_the_same_loop(plan):
 def test_progress_is_measured_along_the_robots_heading():
     from scipy.spatial.transform import Rotation
 
-    from ecosystem.life.online import forward_progress_m
+    from ecosystem.life.persistent_life import forward_progress_m
     from ecosystem.sim.outcome import Outcome
 
     turned = Rotation.from_euler("z", np.pi / 2).as_quat()  # facing +y

@@ -8,7 +8,7 @@ import pytest
 
 from bodies.library import reference_plan
 from brains import make_brain
-from ecosystem.life.infancy import learn
+from ecosystem.life.infancy import learn, learn_part
 from ecosystem.life.learner_setup import prepare_infancy
 from ecosystem.life.learning import InfancyCheckpoint
 from ecosystem.sim.episode import EpisodeSettings
@@ -49,16 +49,22 @@ def test_progress_reports_every_evaluation(gecko) -> None:  # type: ignore[no-un
 
 def test_resumed_infancy_equals_an_uninterrupted_one(gecko) -> None:  # type: ignore[no-untyped-def]
     episode = EpisodeSettings(seconds=0.5)
-    checkpoints: list[InfancyCheckpoint] = []
     setup = cpg_setup(gecko, "spsa", seed=2)
     whole = learn(gecko, setup.brain, setup.learner, evaluations=5, episode=episode,
-                  initial=setup.initial, checkpoint=checkpoints.append)
-    assert [c.evaluations for c in checkpoints] == [3, 5]  # born + one SPSA pair, then a pair
+                  initial=setup.initial)
+    paused = cpg_setup(gecko, "spsa", seed=2)
+    pause = learn_part(gecko, paused.brain, paused.learner, evaluations=5, episode=episode,
+                       initial=paused.initial, pause_at=1)
+    assert isinstance(pause, InfancyCheckpoint)
+    assert pause.evaluations == 3  # born + one SPSA pair
+    assert pause.best_outcome is not None and pause.best_outcome.fitness == pause.best_fitness
     fresh = cpg_setup(gecko, "spsa", seed=2)
     resumed = learn(gecko, fresh.brain, fresh.learner, evaluations=5, episode=episode,
-                    initial=fresh.initial, resume=checkpoints[0])
+                    initial=fresh.initial, resume=pause)
     assert resumed.curve == whole.curve
     assert resumed.best_fitness == whole.best_fitness
+    assert resumed.best_outcome is not None
+    assert resumed.best_outcome.fitness == whole.best_fitness
 
 
 def test_cppn_brain_learns_through_neat(gecko) -> None:  # type: ignore[no-untyped-def]

@@ -71,7 +71,7 @@ def test_the_store_keeps_the_latest_checkpoint_and_drops_it_with_the_individual(
         rows = store.checkpoints()
         assert list(rows) == [1] and rows[1].evaluations == 4
         resumed = checkpoint_from_row(rows[1], str(store.directory))
-        assert resumed.infancy.checkpoint.curve == second.infancy.checkpoint.curve
+        assert resumed.infancy.curve == second.infancy.curve
         finished = live(child, settings, resume=resumed)
         assert isinstance(finished, IndividualRow)
         store.add_individual(finished)

@@ -1,6 +1,7 @@
-"""The infancy loop (run_learning) with a small ask/tell learner and analytic fitness functions:
-exact budget, the born parameters first, truncated batches not told, resume == uninterrupted.
-(The same curve with 1 and 2 worker processes, with real episodes: test_cli_learn.py.)"""
+"""The episodic driver (learn_in_batches) with a small ask/tell learner and analytic fitness
+functions: it learns, pauses at batch boundaries, and a chain of parts equals one uninterrupted
+run. (The rules it follows: test_learning_engine.py; the same curve with 1 and 2 worker
+processes, with real episodes: test_cli_learn.py.)"""
 
 from __future__ import annotations
 
@@ -10,8 +11,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from ecosystem.life.learning import InfancyCheckpoint, learn_until, run_learning, same_candidate
-from learners.base import Best, LearnerError
+from ecosystem.life.infancy import learn_in_batches
+from ecosystem.life.learning import InfancyCheckpoint, LearningResult
+from learners.base import Best
 
 
 class BatchHillClimber:
@@ -64,89 +66,39 @@ def fresh(seed: int = 0, **options: Any) -> BatchHillClimber:
     return BatchHillClimber(X0, np.random.default_rng(seed), **options)
 
 
-def test_budget_is_exact_and_the_truncated_batch_is_not_told() -> None:
-    learner = fresh(batch=3)
-    result = run_learning(learner, sphere_batch, evaluations=8, initial=X0)
-    assert result.evaluations == 8 == len(result.curve)
-    assert learner.told == [3, 3]  # 1 initial + 3 + 3 told, then 1 of the third batch untold
-    assert result.initial_fitness == negative_sphere(X0) == result.curve[0]
-    assert result.best_fitness == max(result.curve)
-    assert negative_sphere(result.best_parameters) == result.best_fitness
+def whole(learner: BatchHillClimber, evaluations: int) -> LearningResult:
+    result = learn_in_batches(learner, sphere_batch, evaluations=evaluations, initial=X0)
+    assert isinstance(result, LearningResult)
+    return result
 
 
 def test_learning_improves_on_the_born_parameters() -> None:
-    result = run_learning(fresh(batch=4), sphere_batch, evaluations=61, initial=X0)
+    result = whole(fresh(batch=4), 61)
     assert result.best_fitness > 0.5 * result.initial_fitness  # -4 -> better than -2
+    assert result.initial_fitness == negative_sphere(X0) == result.curve[0]
     assert result.wall_s >= 0.0
 
 
-def test_initial_is_not_evaluated_twice_when_the_learner_asks_it_first() -> None:
-    seen: list[np.ndarray] = []
-
-    def recording_batch(candidates: Sequence[Any]) -> list[float]:
-        seen.extend(np.asarray(c) for c in candidates)
-        return sphere_batch(candidates)
-
-    learner = fresh(batch=3, parent_first=True)
-    result = run_learning(learner, recording_batch, evaluations=6, initial=X0)
-    assert sum(same_candidate(s, X0) for s in seen) == 1
-    assert learner.told == [3, 3]
-    assert result.initial_fitness == negative_sphere(X0)
-
-
-def test_without_initial_the_first_candidate_is_the_initial_one() -> None:
-    result = run_learning(fresh(), sphere_batch, evaluations=3)
-    assert result.initial_fitness == result.curve[0] == negative_sphere(result.initial_parameters)
-    assert not same_candidate(result.initial_parameters, X0)
-
-
-def test_budget_of_one_evaluates_only_the_born_parameters() -> None:
-    learner = fresh()
-    result = run_learning(learner, sphere_batch, evaluations=1, initial=X0)
-    assert result.curve == (negative_sphere(X0),)
-    assert learner.told == []
-
-
-@pytest.mark.parametrize("budget", [0, -3, 2.5])
-def test_bad_budget_is_a_learner_error(budget: Any) -> None:
-    with pytest.raises(LearnerError, match="budget must be a whole number >= 1"):
-        run_learning(fresh(), sphere_batch, evaluations=budget)
-
-
-def test_resume_from_a_checkpoint_equals_an_uninterrupted_run() -> None:
-    uninterrupted = run_learning(fresh(seed=5), sphere_batch, evaluations=14, initial=X0)
-    checkpoints: list[InfancyCheckpoint] = []
-    run_learning(fresh(seed=5), sphere_batch, evaluations=14, initial=X0,
-                 checkpoint=checkpoints.append)
-    assert [c.evaluations for c in checkpoints] == [4, 7, 10, 13]
-    middle = checkpoints[1]
-    resumed = run_learning(fresh(seed=99), sphere_batch, evaluations=14, initial=X0,
-                           resume=middle)
-    assert resumed.curve == uninterrupted.curve
-    assert resumed.best_fitness == uninterrupted.best_fitness
-    np.testing.assert_array_equal(resumed.best_parameters, uninterrupted.best_parameters)
-    assert resumed.initial_fitness == uninterrupted.initial_fitness
-
-
-def test_resume_refuses_another_learner_or_a_smaller_budget() -> None:
-    checkpoints: list[InfancyCheckpoint] = []
-    run_learning(fresh(), sphere_batch, evaluations=7, checkpoint=checkpoints.append)
-    other = fresh()
-    other.name = "another"
-    with pytest.raises(LearnerError, match="checkpoint is of learner 'test-hillclimber'"):
-        run_learning(other, sphere_batch, evaluations=7, resume=checkpoints[-1])
-    with pytest.raises(LearnerError, match="more than the budget of 3"):
-        run_learning(fresh(), sphere_batch, evaluations=3, resume=checkpoints[-1])
-
-
 def test_a_chain_of_parts_equals_one_uninterrupted_run() -> None:
-    uninterrupted = run_learning(fresh(seed=5), sphere_batch, evaluations=14, initial=X0)
-    part = learn_until(fresh(seed=5), sphere_batch, evaluations=14, initial=X0, pause_at=5)
+    uninterrupted = whole(fresh(seed=5), 14)
+    part = learn_in_batches(fresh(seed=5), sphere_batch, evaluations=14, initial=X0, pause_at=5)
     stops = []
     while isinstance(part, InfancyCheckpoint):
         stops.append(part.evaluations)
-        part = learn_until(fresh(seed=99), sphere_batch, evaluations=14, initial=X0,
-                           resume=part, pause_at=part.evaluations + 5)
+        part = learn_in_batches(fresh(seed=99), sphere_batch, evaluations=14, initial=X0,
+                                resume=part, pause_at=part.evaluations + 5)
     assert stops == [7, 13]  # the first told batch at or after 5, then after 7 + 5 = 12
     assert part.curve == uninterrupted.curve
+    assert part.best_fitness == uninterrupted.best_fitness
     np.testing.assert_array_equal(part.best_parameters, uninterrupted.best_parameters)
+    assert part.initial_fitness == uninterrupted.initial_fitness
+
+
+def test_no_pause_when_the_budget_ends_at_the_pause() -> None:
+    result = learn_in_batches(fresh(), sphere_batch, evaluations=7, initial=X0, pause_at=7)
+    assert isinstance(result, LearningResult) and result.evaluations == 7
+
+
+def test_a_batch_evaluator_with_too_few_results_is_an_error() -> None:
+    with pytest.raises(ValueError, match="shorter"):
+        learn_in_batches(fresh(), lambda cs: sphere_batch(cs)[:-1], evaluations=7)

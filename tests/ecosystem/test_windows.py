@@ -1,4 +1,5 @@
-"""Learning inside a life: an ask/tell learner on consecutive windows, with the infancy rules."""
+"""Window learning: an ask/tell learner on consecutive windows of one life, one window at a time.
+(The rules it follows, and the same curve as the episodic driver: test_learning_engine.py.)"""
 
 from __future__ import annotations
 
@@ -31,24 +32,6 @@ def _live(learning: WindowLearning) -> list[np.ndarray]:
     return ran
 
 
-def test_the_budget_is_exact_and_the_best_is_the_best_window() -> None:
-    learning = WindowLearning(learner=_learner("cmaes"), budget=13)
-    ran = _live(learning)
-    assert len(ran) == len(learning.curve) == 13
-    assert learning.best_fitness == max(learning.curve)
-    assert learning.best_fitness == _fitness(learning.best)
-    with pytest.raises(LearnerError, match="budget is spent"):
-        learning.next_candidate()
-
-
-def test_the_born_candidate_runs_first_and_is_not_told() -> None:
-    initial = np.full(3, 0.25)
-    learning = WindowLearning(learner=_learner("cmaes"), budget=6, initial=initial)
-    ran = _live(learning)
-    np.testing.assert_array_equal(ran[0], initial)
-    assert not any(np.array_equal(r, initial) for r in ran[1:])
-
-
 def test_windows_learn_like_the_episodic_loop() -> None:
     learning = WindowLearning(learner=_learner("es", seed=3), budget=60, initial=np.zeros(3))
     _live(learning)
@@ -74,7 +57,13 @@ def test_learning_pickled_mid_batch_continues_identically() -> None:
     assert a.curve == b.curve
 
 
-@pytest.mark.parametrize("budget", [0, -1, 2.5, True])
-def test_a_bad_budget_is_an_error(budget: object) -> None:
-    with pytest.raises(LearnerError, match="window budget"):
-        WindowLearning(learner=_learner(), budget=budget)  # type: ignore[arg-type]
+def test_between_batches_once_the_learners_whole_batch_has_run() -> None:
+    learning = WindowLearning(learner=_learner("cmaes"), budget=20, initial=np.zeros(3))
+    assert learning.between_batches
+    learning.next_candidate()
+    assert not learning.between_batches  # a window under way
+    learning.observe(0.0)
+    assert not learning.between_batches  # the born window ran, the learner's batch waits
+    while not learning.between_batches:
+        learning.observe(_fitness(learning.next_candidate()))
+    assert len(learning.curve) == 1 + len(_learner("cmaes").ask())

@@ -266,7 +266,7 @@ class Arena:
         assert learning is not None
         resident.phase = ADULT
         resident.infancy_fitness = float(learning.best_fitness)
-        learned = resident.brain.learned_genome(learning.best)
+        learned = resident.brain.learned_genome(learning.best_parameters)
         resident.learned_json = brain_genome_to_json(learned)
         if passes_on_learning(self.config.experiment.inheritance):
             heritage = self.state.heritage
@@ -275,7 +275,7 @@ class Arena:
         self.emit("mature", resident.id, (), infancy_fitness=resident.infancy_fitness)
 
     def _adult_controller(self, resident: Resident) -> Controller:
-        best = resident.learning.best if resident.learning is not None else None
+        best = resident.learning.best_parameters if resident.learning is not None else None
         return resident.brain.controller_for(resident.born_candidate if best is None else best)
 
     # ------------------------------------------------------------------ births and deaths

@@ -10,8 +10,8 @@
   with an executor (:func:`ecosystem.runs.executors.open_executor`) they run on its workers,
   each in a fresh world, with the same distances as one after the other in one reused world.
 * :func:`learn_coop_q`: cooperative Q-learning of sec. 7 (:mod:`learners.coop_q`) on the robot,
-  driven by :func:`ecosystem.life.online.live_online`: a window is one automaton step and its
-  reward the forward progress; 300 episodes of 10 steps from ``BC BC BC`` (``BCCBBC`` in leg
+  driven by :func:`ecosystem.life.persistent_life.live_windows`: a window is one automaton step
+  and its reward the forward progress; 300 episodes of 10 steps from ``BC BC BC`` (``BCCBBC`` in leg
   order ``FL FR CL CR RL RR``). Between episodes a reset window moves the legs into that stance
   (it runs, and counts in the simulated time, but is not learned from nor on the odometer).
 """
@@ -30,7 +30,7 @@ import numpy as np
 from bodies.plan import BodyPlan
 from brains.automaton import LEG_TABLE, discretization, table_indices
 from brains.ca import CaBrain
-from ecosystem.life.online import LivedWindow, live_online
+from ecosystem.life.persistent_life import LivedWindow, live_windows
 from ecosystem.sim.episode import EpisodeSettings, Simulation, run_episode
 from ecosystem.sim.world import World
 from ecosystem.studies.hexapod.tripod import max_period, tripod_on_cycle, tripod_score
@@ -253,8 +253,8 @@ def learn_coop_q(plan: BodyPlan, settings: WalkSettings, seed: int,
             on_window(window)
 
     with Simulation(plan, settings.episode()) as simulation:
-        windows = live_online(simulation, learner, window_s=settings.automaton_period_s,
-                              controller_for=moves, on_window=seen)
+        windows = live_windows(simulation, learner, window_s=settings.automaton_period_s,
+                               controller_for=moves, on_window=seen)
         simulated = simulation.time_s
     return CoopQResult(
         seed=seed, rewards_m=learner.rewards, configurations=np.array(learner.configurations),

@@ -39,6 +39,7 @@ from scipy.spatial.transform import Rotation
 from bodies.plan import BodyPlan
 from brains import make_brain
 from brains.hopf import HopfController, HopfSpec, Setpoint
+from ecosystem.life.windows import WindowLearning
 from ecosystem.sim.boom import Boom
 from ecosystem.sim.episode import EpisodeSettings, Simulation
 from ecosystem.sim.outcome import Outcome
@@ -47,6 +48,9 @@ from learners import make_learner
 from learners.spsa import SpsaLearner
 
 PI = math.pi
+
+SPSA_PAIR = 2
+"""Reward windows per SPSA iteration: one ask is the pair ``theta +- c Delta``."""
 
 ZERO_GAIT: tuple[float, ...] = (0.0,) * 8
 """The initial gait of learning (sec. 5.2): all eight phase shifts 0."""
@@ -298,17 +302,16 @@ def spsa_for(robot: OnlineRobot, start: np.ndarray, rng: np.random.Generator) ->
 
 
 def learn_online(robot: OnlineRobot, learner: SpsaLearner, iterations: int) -> LearningTrace:
-    """``iterations`` SPSA iterations on the running robot: each one is two reward windows
+    """``iterations`` SPSA iterations on the running robot, window by window
+    (:class:`ecosystem.life.windows.WindowLearning`): each one is two reward windows
     (``theta + c Delta``, then ``theta - c Delta``), run back to back."""
-    rewards: list[float] = []
+    learning = WindowLearning(learner=learner, budget=SPSA_PAIR * iterations)
     thetas: list[tuple[float, ...]] = []
-    for _ in range(iterations):
-        candidates = learner.ask()
-        fitness = [robot.window(candidate) for candidate in candidates]
-        learner.tell(candidates, fitness)
-        rewards.extend(fitness)
-        thetas.append(tuple(float(v) for v in learner.theta))
-    return LearningTrace(rewards_cm_s=tuple(rewards), thetas=tuple(thetas))
+    while not learning.done:
+        learning.observe(robot.window(np.asarray(learning.next_candidate(), dtype=float)))
+        if learning.between_batches:
+            thetas.append(tuple(float(v) for v in learner.theta))
+    return LearningTrace(rewards_cm_s=learning.curve, thetas=tuple(thetas))
 
 
 __all__ = [
@@ -318,6 +321,7 @@ __all__ = [
     "HIND_LEG_JOINTS",
     "KNEE_JOINTS",
     "PAPER_TROT",
+    "SPSA_PAIR",
     "ZERO_GAIT",
     "GaitSettings",
     "LearningTrace",

@@ -1,7 +1,7 @@
-"""The driving loop of online learning: a learner lives through one persistent world, window by
-window (:class:`learners.online.OnlineLearner`).
+"""A persistent life, lived window by window: one world that is never reset, and an online learner
+(:class:`learners.online.OnlineLearner`) saying what each window runs.
 
-:func:`live_online` asks the learner what the next window runs, turns it into a controller,
+:func:`live_windows` asks the learner what the next window runs, turns it into a controller,
 runs the :class:`~ecosystem.sim.episode.Simulation` for ``window_s`` seconds from wherever the
 previous window left the body (no reset, no settling), and hands the learner the window's
 reward, until the learner is done. Cooperative Q-learning of the hexapod (paper 002) runs here
@@ -51,7 +51,7 @@ class LivedWindow:
 WindowCallback = Callable[[LivedWindow], None]
 
 
-def live_online(
+def live_windows(
     simulation: Simulation,
     learner: OnlineLearner,
     *,
@@ -79,4 +79,4 @@ def live_online(
     return index
 
 
-__all__ = ["LivedWindow", "WindowCallback", "forward_progress_m", "live_online"]
+__all__ = ["LivedWindow", "WindowCallback", "forward_progress_m", "live_windows"]
