@@ -119,10 +119,10 @@ class LearningEngine:
     best_parameters: Candidate | None = None
     best_fitness: float = float("-inf")
     best_outcome: Outcome | None = None
-    _batch: list[Candidate] = field(default_factory=list)
+    _batch: list[Candidate] = field(default_factory=list, init=False)
     """The learner's last asked batch, told once all of its candidates have run."""
-    _batch_fitness: list[float] = field(default_factory=list)
-    _queue: list[tuple[Candidate, bool]] = field(default_factory=list)
+    _batch_fitness: list[float] = field(default_factory=list, init=False)
+    _queue: list[tuple[Candidate, bool]] = field(default_factory=list, init=False)
     """Candidates still to run, each with whether it is a member of the asked batch."""
 
     def __post_init__(self) -> None:
@@ -179,8 +179,8 @@ class LearningEngine:
 
     def checkpoint(self, *, wall_s: float) -> InfancyCheckpoint:
         """The engine between two batches as a checkpoint; ``wall_s``: the learning's wall time
-        so far (s). LearnerError in the middle of a batch."""
-        if not self.between_batches:
+        so far (s). LearnerError before the first batch has run or in the middle of one."""
+        if not self.curve or not self.between_batches:
             raise LearnerError("a learning life can only be checkpointed between two batches")
         return InfancyCheckpoint(
             learner_name=self.learner.name,

@@ -119,6 +119,8 @@ def test_a_checkpoint_is_taken_between_batches_only_and_resumes_the_same_engine(
     whole = LearningEngine(learner=ScriptedLearner(), budget=10, initial=BORN)
     run(whole, by_sum)
     engine = LearningEngine(learner=ScriptedLearner(), budget=10, initial=BORN)
+    with pytest.raises(LearnerError, match="between two batches"):
+        engine.checkpoint(wall_s=0.0)  # nothing has run yet
     first = engine.next_candidates()
     engine.record(by_sum(first[0]))
     with pytest.raises(LearnerError, match="between two batches"):

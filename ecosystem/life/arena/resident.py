@@ -84,7 +84,7 @@ class Resident:
 
     def curve(self) -> tuple[float, ...]:
         """Every window's speed in order: infancy, then adulthood (cm/s)."""
-        infancy = tuple(self.learning.curve) if self.learning is not None else ()
+        infancy = self.learning.curve if self.learning is not None else ()
         return infancy + tuple(self.adult_windows)
 
     def age_s(self, now_s: float) -> float:
