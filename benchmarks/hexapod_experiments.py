@@ -144,9 +144,9 @@ def _eq1(table: np.ndarray | None, settings: Any) -> float:
 def tripod() -> dict[str, Any]:
     from bodies.library import reference_plan
     from brains.ca_tables import always_advance_table
-    from ecosystem.studies.hexapod.walking import WalkSettings, trial_distance
+    from ecosystem.studies.hexapod.walking import HexapodTrialSettings, trial_distance
 
-    settings = WalkSettings()
+    settings = HexapodTrialSettings()
     distance = trial_distance(reference_plan("hexapod"), always_advance_table(), settings)
     return {"distance_m": distance, "per_step_m": distance / settings.steps,
             "steps": settings.steps, "automaton_period_s": settings.automaton_period_s}
@@ -156,13 +156,13 @@ def walking_ga(seeds: list[int], generations: int) -> dict[str, Any]:
     from bodies.library import reference_plan
     from ecosystem.studies.hexapod.gait_plot import plot_convergence
     from ecosystem.studies.hexapod.walking import (
-        WalkSettings,
+        HexapodTrialSettings,
         evolve_walking,
         is_tripod_table,
         tripod_likeness,
     )
 
-    plan, settings = reference_plan("hexapod"), WalkSettings()
+    plan, settings = reference_plan("hexapod"), HexapodTrialSettings()
     runs = []
     for seed in seeds:  # each seed's run is written as soon as it ends
         runs.append(evolve_walking(plan, settings, seed, generations=generations))
@@ -194,14 +194,14 @@ def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
     from ecosystem.studies.hexapod.gait_plot import plot_gait_diagrams, plot_odometer
     from ecosystem.studies.hexapod.walking import (
         COOP_Q_START,
-        WalkSettings,
+        HexapodTrialSettings,
         is_tripod_table,
         learn_coop_q,
         trial_distance,
         tripod_likeness,
     )
 
-    plan, settings = reference_plan("hexapod"), WalkSettings()
+    plan, settings = reference_plan("hexapod"), HexapodTrialSettings()
     runs = [learn_coop_q(plan, settings, seed, episodes=episodes) for seed in seeds]
     hand = tripod()
     curves = []

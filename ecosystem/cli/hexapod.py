@@ -107,9 +107,9 @@ def automaton(args: argparse.Namespace) -> dict[str, Any]:
 def tripod(args: argparse.Namespace) -> dict[str, Any]:
     from bodies.library import reference_plan
     from brains.ca_tables import always_advance_table
-    from ecosystem.studies.hexapod.walking import WalkSettings, trial_distance
+    from ecosystem.studies.hexapod.walking import HexapodTrialSettings, trial_distance
 
-    settings = WalkSettings()
+    settings = HexapodTrialSettings()
     distance = trial_distance(reference_plan("hexapod"), always_advance_table(), settings)
     return {"experiment": "tripod", "distance_m": distance, "steps": settings.steps,
             "per_step_m": distance / settings.steps,
@@ -131,14 +131,14 @@ def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     from bodies.library import reference_plan
     from ecosystem.runs.executors import open_executor
     from ecosystem.studies.hexapod.walking import (
-        WalkSettings,
+        HexapodTrialSettings,
         evolve_walking,
         is_tripod_table,
         walking_ga_learner,
         walking_ga_trials,
     )
 
-    plan, settings = reference_plan("hexapod"), WalkSettings()
+    plan, settings = reference_plan("hexapod"), HexapodTrialSettings()
     walking_ga_learner(args.seed, population=args.population, **options)  # bad options: exit now
     keep = int(options.get("keep", 15))
     announce_work("hexapod ga", episodes=walking_ga_trials(args.generations, args.population, keep),
@@ -165,13 +165,13 @@ def walking_ga(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
 def coop_q(args: argparse.Namespace, **options: Any) -> dict[str, Any]:
     from bodies.library import reference_plan
     from ecosystem.studies.hexapod.walking import (
-        WalkSettings,
+        HexapodTrialSettings,
         is_tripod_table,
         learn_coop_q,
         trial_distance,
     )
 
-    plan, settings = reference_plan("hexapod"), WalkSettings()
+    plan, settings = reference_plan("hexapod"), HexapodTrialSettings()
     options = {"episodes": args.episodes, **options}
     total = int(options["episodes"]) * (int(options.get("episode_steps", 10)) + 1)
     with StderrProgress(total, head="coop-q") as bar:
@@ -205,9 +205,9 @@ def _cubic_slope(steps: np.ndarray, odometer: np.ndarray) -> np.ndarray:
 def _record(path: Path, table: np.ndarray, curves: dict[str, list[float]]) -> None:
     from bodies.library import reference_plan
     from ecosystem.studies.hexapod.recording import record_trial
-    from ecosystem.studies.hexapod.walking import WalkSettings
+    from ecosystem.studies.hexapod.walking import HexapodTrialSettings
 
-    record_trial(path, reference_plan("hexapod"), WalkSettings(), table, curves)
+    record_trial(path, reference_plan("hexapod"), HexapodTrialSettings(), table, curves)
 
 
 def learn_command(args: argparse.Namespace, options: dict[str, Any]) -> int:

@@ -81,7 +81,7 @@ def build_body(
     The servos start holding angle 0 with ``position_gain`` (the episode's, so that settling
     uses the same servo stiffness as the run).
     """
-    check_plan(plan)
+    check_buildable(plan)
     lift_m = -lowest_point_z(plan)
     dev_origins = _frame_origins(plan)
     body_id = _create_multibody(world, plan, dev_origins, lift_m)
@@ -109,7 +109,7 @@ def build_body(
     )
 
 
-def check_plan(plan: BodyPlan) -> None:
+def check_buildable(plan: BodyPlan) -> None:
     """Raise :class:`SimError` if PyBullet cannot build ``plan`` as a tree of links."""
     for position, joint in enumerate(plan.joints):
         if joint.child_link != position + 1:
@@ -345,7 +345,7 @@ __all__ = [
     "TOUCHING_DISTANCE_M",
     "BuiltBody",
     "build_body",
-    "check_plan",
+    "check_buildable",
     "lowest_point_z",
     "shape_lowest_z",
 ]

@@ -58,8 +58,8 @@ from ecosystem.sim.fitness import (
     NEEDS_TILT,
     OK,
     check_fitness_name,
-    evaluate,
     invalid_reason,
+    trajectory_fitness,
 )
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
@@ -429,7 +429,7 @@ class Simulation:
         positions = samples.positions[:n]
         duration = float(samples.times[n - 1]) if n and reason != OK else seconds
         tilts, heights = self._tilt_series(samples.control_poses)
-        fitness, terms = evaluate(self.settings.fitness, positions, duration, reason,
+        fitness, terms = trajectory_fitness(self.settings.fitness, positions, duration, reason,
                                   tilts_rad=tilts, heights_m=heights, walk=self.settings.walk)
         return Outcome(
             fitness=fitness,

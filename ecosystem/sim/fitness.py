@@ -68,7 +68,7 @@ def check_fitness_name(name: str) -> None:
         )
 
 
-def evaluate(
+def trajectory_fitness(
     name: str,
     base_positions_m: np.ndarray,
     duration_s: float,
@@ -129,8 +129,8 @@ __all__ = [
     "NEEDS_TILT",
     "OK",
     "check_fitness_name",
-    "evaluate",
     "invalid_reason",
     "speed_fitness",
     "speed_terms",
+    "trajectory_fitness",
 ]

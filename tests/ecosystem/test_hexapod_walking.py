@@ -12,7 +12,7 @@ from ecosystem.life.online import live_online
 from ecosystem.life.windows import WindowLearning
 from ecosystem.sim.episode import EpisodeSettings, Simulation, run_episode
 from ecosystem.studies.hexapod.walking import (
-    WalkSettings,
+    HexapodTrialSettings,
     hexapod_coop_q_problem,
     is_tripod_table,
     learn_coop_q,
@@ -28,7 +28,7 @@ def plan():
 
 
 def test_the_hexapod_stands_still_when_its_brain_holds_the_stance(plan):
-    settings = WalkSettings()
+    settings = HexapodTrialSettings()
     brain = settings.brain()
     hold = brain.move_controller(brain.initial, brain.initial)
     outcome = run_episode(plan, hold, EpisodeSettings(seconds=3.0, settle_s=0.5))
@@ -38,7 +38,7 @@ def test_the_hexapod_stands_still_when_its_brain_holds_the_stance(plan):
 
 
 def test_the_hand_tripod_walks_forward_and_repeats(plan):
-    settings = WalkSettings(steps=12)
+    settings = HexapodTrialSettings(steps=12)
     table = always_advance_table()
     first = trial_distance(plan, table, settings)
     assert first > 0.3  # about 4 cm per automaton step
@@ -48,7 +48,7 @@ def test_the_hand_tripod_walks_forward_and_repeats(plan):
 
 
 def test_coop_q_runs_online_and_repeats_from_its_seed(plan):
-    settings = WalkSettings()
+    settings = HexapodTrialSettings()
     runs = [learn_coop_q(plan, settings, 3, episodes=2, episode_steps=4) for _ in range(2)]
     assert runs[0].rewards_m == runs[1].rewards_m
     assert len(runs[0].rewards_m) == 8 and runs[0].windows == 10  # 2 reset windows
@@ -58,7 +58,7 @@ def test_coop_q_runs_online_and_repeats_from_its_seed(plan):
 
 
 def test_window_learning_is_an_online_learner_of_the_same_loop(plan):
-    brain = WalkSettings().brain()
+    brain = HexapodTrialSettings().brain()
     size = brain.n_parameters
     ga = make_learner("ga", x0=np.zeros(size), bounds=brain.bounds(),
                       rng=np.random.default_rng(0), population=3, keep=2)

@@ -12,14 +12,14 @@ from bodies.library import reference_plan
 from ecosystem.cli.main import main
 from ecosystem.runs.executors import open_executor
 from ecosystem.studies.hexapod.walking import (
+    HexapodTrialSettings,
     WalkingGaProgress,
     WalkingGaResult,
-    WalkSettings,
     evolve_walking,
     walking_ga_trials,
 )
 
-SHORT = WalkSettings(steps=4, settle_s=0.2)
+SHORT = HexapodTrialSettings(steps=4, settle_s=0.2)
 """Trials of 4 automaton steps (2 s): enough for tables to travel different distances."""
 
 
@@ -68,7 +68,7 @@ def test_learn_ga_on_two_workers_is_the_run_in_this_process(capsys, plan):
     code = main(["learn", "hexapod", "--brain", "ca", "--learner", "ga", *options,
                  "--workers", "2", "--seed", "4", "--json"])
     report = json.loads(capsys.readouterr().out)
-    alone = evolve_walking(plan, WalkSettings(), 4, generations=1, population=2, keep=2)
+    alone = evolve_walking(plan, HexapodTrialSettings(), 4, generations=1, population=2, keep=2)
     assert code == 0 and report["best_table"] == alone.best_table.tolist()
     assert report["curve"] == alone.best_per_generation and report["evaluations"] == 2
 

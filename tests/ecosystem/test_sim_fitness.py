@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ecosystem.sim.errors import SimError
-from ecosystem.sim.fitness import evaluate, invalid_reason, speed_terms
+from ecosystem.sim.fitness import invalid_reason, speed_terms, trajectory_fitness
 
 LIMITS: dict[str, Any] = {"period_s": 1 / 60, "flung_speed_m_s": 5.0,
                             "flung_height_m": 2.0, "exploding_joint_speed_rad_s": 100.0}
@@ -20,11 +20,11 @@ def test_speed_is_planar_displacement_in_cm_per_s() -> None:
     terms = speed_terms(path, duration_s=10.0)
     assert (terms["dx_m"], terms["dy_m"], terms["displacement_m"]) == pytest.approx((3, 4, 5))
     assert terms["speed_cm_s"] == pytest.approx(100 * 5 / 10)
-    assert evaluate("speed", path, 10.0, "ok")[0] == pytest.approx(50.0)
-    assert evaluate("speed", path, 10.0, "flung")[0] == 0.0
+    assert trajectory_fitness("speed", path, 10.0, "ok")[0] == pytest.approx(50.0)
+    assert trajectory_fitness("speed", path, 10.0, "flung")[0] == 0.0
     assert speed_terms(path[:1], 0.0)["speed_cm_s"] == 0.0
     with pytest.raises(SimError, match="unknown fitness 'x'"):
-        evaluate("x", path, 1.0, "ok")
+        trajectory_fitness("x", path, 1.0, "ok")
 
 
 @pytest.mark.parametrize(

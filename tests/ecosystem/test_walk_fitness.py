@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ecosystem.sim.fitness import evaluate
+from ecosystem.sim.fitness import trajectory_fitness
 from ecosystem.sim.walk_fitness import WalkSettings, tilt_angles, walk_fitness, walk_terms
 
 SETTINGS = WalkSettings()
@@ -57,12 +57,12 @@ def test_a_fall_scores_zero(tilt: float, height: float) -> None:
     assert walk_fitness(terms) == 0.0
 
 
-def test_evaluate_reports_walk_terms_beside_the_speed_terms() -> None:
+def test_trajectory_fitness_reports_walk_terms_beside_the_speed_terms() -> None:
     positions = np.array([[0.0, 0.0, 0.3], [0.5, 0.1, 0.3]])
     tilts = np.zeros((10, 3))
-    fitness, terms = evaluate("walk", positions, 10.0, "ok", tilts_rad=tilts,
+    fitness, terms = trajectory_fitness("walk", positions, 10.0, "ok", tilts_rad=tilts,
                               heights_m=np.full(10, 0.3))
     assert {"speed_cm_s", "sigma_fb_rad2", "sigma_lr_rad2", "stability", "fallen"} <= set(terms)
     assert fitness == pytest.approx(0.8 * 5.0 / 30.0)
-    assert evaluate("walk", positions, 10.0, "flung", tilts_rad=tilts,
+    assert trajectory_fitness("walk", positions, 10.0, "flung", tilts_rad=tilts,
                     heights_m=np.full(10, 0.3))[0] == 0.0

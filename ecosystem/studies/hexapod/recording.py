@@ -19,10 +19,10 @@ from brains.automaton import LEG_NAMES
 from ecosystem.runs.blueprints import blueprint, episode_views, series_view
 from ecosystem.runs.recorder import SIM_TIME, RerunRecorder, joint_names
 from ecosystem.sim.episode import recording_settings, run_episode
-from ecosystem.studies.hexapod.walking import WalkSettings
+from ecosystem.studies.hexapod.walking import HexapodTrialSettings
 
 
-def record_trial(path: Path, plan: BodyPlan, settings: WalkSettings, table: np.ndarray,
+def record_trial(path: Path, plan: BodyPlan, settings: HexapodTrialSettings, table: np.ndarray,
                  curves: dict[str, list[float]]) -> None:
     """Write the trial of the binary ``table`` and the learning ``curves`` to ``path``."""
     brain = settings.brain()

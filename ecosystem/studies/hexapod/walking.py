@@ -43,7 +43,7 @@ COOP_Q_START = "BCCBBC"
 
 
 @dataclass(frozen=True, kw_only=True)
-class WalkSettings:
+class HexapodTrialSettings:
     """The trial: automaton period and steps, physics timing (1/240 s steps, 60 Hz control)."""
 
     automaton_period_s: float = 0.5
@@ -62,7 +62,7 @@ class WalkSettings:
                                steps_per_control=self.steps_per_control)
 
 
-def trial_distance(plan: BodyPlan, table: np.ndarray, settings: WalkSettings,
+def trial_distance(plan: BodyPlan, table: np.ndarray, settings: HexapodTrialSettings,
                    world: World | None = None) -> float:
     """Forward travel (m) of one trial of the binary ``table`` (0 if the physics failed)."""
     brain = settings.brain()
@@ -70,7 +70,7 @@ def trial_distance(plan: BodyPlan, table: np.ndarray, settings: WalkSettings,
     return float(outcome.terms["dx_m"]) if outcome.reason == "ok" else 0.0
 
 
-def _final_window(table: np.ndarray, settings: WalkSettings, start: str) -> np.ndarray:
+def _final_window(table: np.ndarray, settings: HexapodTrialSettings, start: str) -> np.ndarray:
     from brains.automaton import run_automaton
 
     disc = discretization("binary")
@@ -79,14 +79,14 @@ def _final_window(table: np.ndarray, settings: WalkSettings, start: str) -> np.n
     return history[settings.steps - 1:]
 
 
-def is_tripod_table(table: np.ndarray, settings: WalkSettings, start: str = "") -> bool:
+def is_tripod_table(table: np.ndarray, settings: HexapodTrialSettings, start: str = "") -> bool:
     """Whether the automaton of ``table`` is in the tripod gait at the end of a trial from
     ``start`` (default: the trial's stance)."""
     disc = discretization("binary")
     return bool(tripod_on_cycle(_final_window(table, settings, start), disc))
 
 
-def tripod_likeness(table: np.ndarray, settings: WalkSettings, start: str = "") -> float:
+def tripod_likeness(table: np.ndarray, settings: HexapodTrialSettings, start: str = "") -> float:
     """:func:`~ecosystem.studies.hexapod.tripod.tripod_score` of the gait at the end of a
     trial: 1 for a tripod, less the further the gait is from one."""
     disc = discretization("binary")
@@ -132,7 +132,7 @@ def walking_ga_learner(seed: int, *, population: int = 50, keep: int = 15,
     return learner
 
 
-def evolve_walking(plan: BodyPlan, settings: WalkSettings, seed: int, *, generations: int,
+def evolve_walking(plan: BodyPlan, settings: HexapodTrialSettings, seed: int, *, generations: int,
                    population: int = 50, keep: int = 15, mutation_rate: float = 0.05,
                    executor: Executor | None = None,
                    progress: Callable[[WalkingGaProgress], None] | None = None,
@@ -171,7 +171,7 @@ def evolve_walking(plan: BodyPlan, settings: WalkSettings, seed: int, *, generat
     )
 
 
-def trial_distances(plan: BodyPlan, tables: Sequence[np.ndarray], settings: WalkSettings, *,
+def trial_distances(plan: BodyPlan, tables: Sequence[np.ndarray], settings: HexapodTrialSettings, *,
                     world: World | None = None, executor: Executor | None = None,
                     on_trial: Callable[[float], None] | None = None) -> list[float]:
     """:func:`trial_distance` of every table, in order: on ``executor``'s workers (each trial in
@@ -236,7 +236,7 @@ class CoopQResult:
         return np.cumsum(self.rewards_m)
 
 
-def learn_coop_q(plan: BodyPlan, settings: WalkSettings, seed: int,
+def learn_coop_q(plan: BodyPlan, settings: HexapodTrialSettings, seed: int,
                  on_window: Callable[[LivedWindow], None] | None = None,
                  **options: Any) -> CoopQResult:
     """Cooperative Q-learning on the simulated hexapod (module doc); deterministic."""
@@ -266,7 +266,7 @@ def learn_coop_q(plan: BodyPlan, settings: WalkSettings, seed: int,
 __all__ = [
     "COOP_Q_START",
     "CoopQResult",
-    "WalkSettings",
+    "HexapodTrialSettings",
     "WalkingGaProgress",
     "WalkingGaResult",
     "evolve_walking",
