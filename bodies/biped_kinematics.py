@@ -1,5 +1,5 @@
-"""Kinematics of the biped (:mod:`bodies.biped`): the leg's analytic inverse kinematics, forward
-kinematics of any plan, and the whole body's centre of mass in a pose.
+"""Kinematics of the biped's leg (:mod:`bodies.biped`): its analytic inverse kinematics and the
+leg's own forward kinematics (the whole plan's are :mod:`bodies.kinematics`).
 
 Leg IK. The hip's three axes (yaw z, roll x, pitch y) meet in the hip point, the ankle's two
 (pitch y, roll x) in the ankle point, so the leg solves in closed form for an ankle position
@@ -13,8 +13,8 @@ bends forward, positive), the hip pitch ``atan2(-d_x, h) - atan2(L2 sin q_k, L1 
 right hand about the plan's axes (+x roll, +y pitch, +z yaw), as PyBullet turns the joints.
 An out-of-reach ankle is pulled back along ``d`` to ``reach_fraction`` of the straight leg.
 
-Forward kinematics uses the plan itself (product of exponentials over its joint axes and anchors
-at the development pose), so the IK is tested against the body PyBullet builds.
+The IK is tested against the plan's forward kinematics (:mod:`bodies.kinematics`), so against
+the body PyBullet builds.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bodies.biped import DEFAULT_DESIGN, BipedDesign
-from bodies.plan import BodyPlan
+from bodies.rotations import axis_angle_matrix
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -45,19 +45,12 @@ class LegGeometry:
         return self.reach_fraction * (self.thigh_m + self.shank_m)
 
 
-def rotation(axis: np.ndarray, angle_rad: float) -> np.ndarray:
-    """Rotation matrix of ``angle_rad`` about the unit ``axis`` (Rodrigues)."""
-    x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    return np.eye(3) + math.sin(angle_rad) * k + (1.0 - math.cos(angle_rad)) * (k @ k)
-
-
 def leg_ik(leg: LegGeometry, ankle_from_hip_m: np.ndarray, yaw_rad: float = 0.0) -> np.ndarray:
     """The six leg angles (rad; hip yaw, roll, pitch, knee, ankle pitch, roll) that put the ankle
     at ``ankle_from_hip_m`` (pelvis frame) with the sole flat and turned by ``yaw_rad``."""
     d = np.asarray(ankle_from_hip_m, dtype=float)
     if yaw_rad:
-        d = rotation(np.array([0.0, 0.0, 1.0]), -yaw_rad) @ d
+        d = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -yaw_rad) @ d
     length = float(np.linalg.norm(d))
     if length > leg.reach_m:
         d = d * (leg.reach_m / length)
@@ -75,42 +68,11 @@ def leg_fk(leg: LegGeometry, angles_rad: np.ndarray) -> tuple[np.ndarray, np.nda
     """(ankle position relative to the hip, foot rotation) of six leg angles (pelvis frame)."""
     yaw, roll, pitch, knee, ankle_pitch, ankle_roll = (float(a) for a in angles_rad)
     ex, ey, ez = np.eye(3)
-    hip = rotation(ez, yaw) @ rotation(ex, roll) @ rotation(ey, pitch)
-    shank = hip @ rotation(ey, knee)
+    hip = axis_angle_matrix(ez, yaw) @ axis_angle_matrix(ex, roll) @ axis_angle_matrix(ey, pitch)
+    shank = hip @ axis_angle_matrix(ey, knee)
     ankle = hip @ np.array([0.0, 0.0, -leg.thigh_m]) + shank @ np.array([0.0, 0.0, -leg.shank_m])
-    foot = shank @ rotation(ey, ankle_pitch) @ rotation(ex, ankle_roll)
+    foot = shank @ axis_angle_matrix(ey, ankle_pitch) @ axis_angle_matrix(ex, ankle_roll)
     return ankle, foot
 
 
-def link_motions(plan: BodyPlan, angles_rad: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Per link the rigid motion ``(R, t)`` from the development pose (base fixed) for the
-    joint angles ``angles_rad`` (one per active joint; passive and fixed joints stay at 0)."""
-    by_joint = {j.index: 0.0 for j in plan.joints}
-    for joint, angle in zip(plan.active_joints, np.asarray(angles_rad, dtype=float), strict=True):
-        by_joint[joint.index] = float(angle)
-    motions: list[tuple[np.ndarray, np.ndarray]] = [(np.eye(3), np.zeros(3))]
-    for joint in plan.joints:
-        parent_r, parent_t = motions[joint.parent_link]
-        turn = rotation(np.asarray(joint.axis, dtype=float), by_joint[joint.index])
-        anchor = np.asarray(joint.position_m, dtype=float)
-        motions.append((parent_r @ turn, parent_r @ (anchor - turn @ anchor) + parent_t))
-    return motions
-
-
-def centre_of_mass_in_pose(plan: BodyPlan, angles_rad: np.ndarray) -> np.ndarray:
-    """The whole body's centre of mass (m) for joint angles ``angles_rad``, base fixed."""
-    total, weighted = 0.0, np.zeros(3)
-    for link, (r, t) in zip(plan.links, link_motions(plan, angles_rad), strict=True):
-        weighted += link.mass_kg * (r @ np.asarray(link.com_m, dtype=float) + t)
-        total += link.mass_kg
-    return weighted / total
-
-
-__all__ = [
-    "LegGeometry",
-    "centre_of_mass_in_pose",
-    "leg_fk",
-    "leg_ik",
-    "link_motions",
-    "rotation",
-]
+__all__ = ["LegGeometry", "leg_fk", "leg_ik"]

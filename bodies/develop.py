@@ -29,7 +29,7 @@ import numpy as np
 
 from bodies.catalog import get_catalog
 from bodies.cppn_growth import grow_tree
-from bodies.geometry import matrices_to_quats, vec3
+from bodies.geometry import vec3
 from bodies.inertia import Solids, link_masses
 from bodies.placement import (
     DEFAULT_DEVELOP_LIMITS,
@@ -41,6 +41,7 @@ from bodies.placement import (
     compile_module,
 )
 from bodies.plan import BodyPlan, Link, Shape
+from bodies.rotations import matrices_to_quats
 from genome.body import BodyGenome, ModuleGene, count_modules, validate_body
 from genome.cppn_body import CppnBodyGenome
 from genome.families import get_family

@@ -1,92 +1,20 @@
-"""Small geometry helpers for development: rotations, quaternions, oriented-box overlap.
+"""Geometry for development: oriented-box overlap of a plan's solids, clean coordinates.
+
+Rotations and quaternions are :mod:`bodies.rotations`'.
 
 All arrays are float64 numpy; lengths in metres, masses in kilograms.
 """
 
 from __future__ import annotations
 
-import functools
-import math
-
 import numpy as np
 
-from bodies.plan import BodyPlan, Quat, Vec3, quat_to_matrix, shape_half_extents
+from bodies.plan import BodyPlan, Vec3, shape_half_extents
+from bodies.rotations import quat_to_matrix
 
 OVERLAP_TOLERANCE_M = 1e-6
 """Boxes count as overlapping only if they interpenetrate deeper than this (touching faces are
 fine)."""
-
-
-def matrix_to_quat(rotation: np.ndarray) -> Quat:
-    """Unit quaternion (x, y, z, w) of a proper rotation matrix (Shepperd's method), w >= 0."""
-    m = rotation
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0.0:
-        s = math.sqrt(trace + 1.0) * 2.0
-        w, x = 0.25 * s, (m[2, 1] - m[1, 2]) / s
-        y, z = (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s
-    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-        s = math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2]) * 2.0
-        w, x = (m[2, 1] - m[1, 2]) / s, 0.25 * s
-        y, z = (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s
-    elif m[1, 1] > m[2, 2]:
-        s = math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2]) * 2.0
-        w, x = (m[0, 2] - m[2, 0]) / s, (m[0, 1] + m[1, 0]) / s
-        y, z = 0.25 * s, (m[1, 2] + m[2, 1]) / s
-    else:
-        s = math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1]) * 2.0
-        w, x = (m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s
-        y, z = (m[1, 2] + m[2, 1]) / s, 0.25 * s
-    sign = -1.0 if w < 0.0 else 1.0
-    norm = math.sqrt(x * x + y * y + z * z + w * w) * sign
-    return (float(x / norm), float(y / norm), float(z / norm), float(w / norm))
-
-
-def matrices_to_quats(rotations: np.ndarray) -> np.ndarray:
-    """Unit quaternions (n, 4) as (x, y, z, w), w >= 0, of proper rotation matrices (n, 3, 3).
-
-    Vectorized Shepperd's method: per matrix, the largest of 4w^2, 4x^2, 4y^2, 4z^2 picks the
-    numerically safe formula. Components are rounded to 1e-12.
-    """
-    m = rotations
-    m00, m11, m22 = m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]
-    candidates = np.stack(
-        (1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22),
-        axis=1,
-    )
-    best = np.argmax(candidates, axis=1)
-    s = 2.0 * np.sqrt(np.maximum(candidates[np.arange(len(m)), best], 1e-300))
-    d21, d02, d10 = m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]
-    s01, s02, s12 = m[:, 0, 1] + m[:, 1, 0], m[:, 0, 2] + m[:, 2, 0], m[:, 1, 2] + m[:, 2, 1]
-    quarter = 0.25 * s
-    by_case = np.stack(
-        (
-            np.stack((d21 / s, d02 / s, d10 / s, quarter), axis=1),
-            np.stack((quarter, s01 / s, s02 / s, d21 / s), axis=1),
-            np.stack((s01 / s, quarter, s12 / s, d02 / s), axis=1),
-            np.stack((s02 / s, s12 / s, quarter, d10 / s), axis=1),
-        ),
-        axis=0,
-    )
-    quats = by_case[best, np.arange(len(m))]
-    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
-    quats *= np.where(quats[:, 3:4] < 0.0, -1.0, 1.0)
-    return np.round(quats, 12) + 0.0
-
-
-@functools.lru_cache(maxsize=64)
-def rotation_about_x(angle_rad: float) -> np.ndarray:
-    """Rotation by ``angle_rad`` about x (memoized; callers must not modify the result)."""
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def frame_from_normal_tangent(normal: Vec3, tangent: Vec3) -> np.ndarray:
-    """Rotation whose columns are x = normal, y = tangent x normal, z = tangent."""
-    x = np.asarray(normal, dtype=float)
-    z = np.asarray(tangent, dtype=float)
-    y = np.array([z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]])
-    return np.column_stack((x, y, z))
 
 
 def vec3(values: np.ndarray) -> Vec3:
@@ -162,10 +90,6 @@ def overlapping_module_pairs(
 __all__ = [
     "OVERLAP_TOLERANCE_M",
     "boxes_overlap",
-    "frame_from_normal_tangent",
-    "matrices_to_quats",
-    "matrix_to_quat",
     "overlapping_module_pairs",
-    "rotation_about_x",
     "vec3",
 ]

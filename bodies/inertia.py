@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bodies.geometry import matrices_to_quats
-from bodies.plan import Link, Quat, Shape, ShapeKind, Vec3, quat_to_matrix
+from bodies.plan import Link, Quat, Shape, ShapeKind, Vec3
+from bodies.rotations import matrices_to_quats, quat_to_matrix
 
 
 def box_inertia(size_m: np.ndarray, mass_kg: float) -> np.ndarray:

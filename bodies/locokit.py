@@ -27,8 +27,8 @@ from bodies.plan import (
     PlacedModule,
     Shape,
     Vec3,
-    quat_to_matrix,
 )
+from bodies.rotations import quat_to_matrix
 
 LEG_NAMES: tuple[str, ...] = ("FL", "FR", "HL", "HR")
 """Legs in active-joint order: front-left, front-right, hind-left, hind-right."""

@@ -15,21 +15,19 @@ import numpy as np
 
 from bodies.catalog import get_catalog
 from bodies.catalog.base import ModuleGeometry, PartShape
-from bodies.geometry import (
-    OVERLAP_TOLERANCE_M,
-    boxes_overlap,
-    frame_from_normal_tangent,
-    matrix_to_quat,
-    rotation_about_x,
-    vec3,
-)
+from bodies.geometry import OVERLAP_TOLERANCE_M, boxes_overlap, vec3
 from bodies.inertia import solid_moments
 from bodies.plan import (
     Joint,
     PlacedModule,
     Shape,
-    quat_to_matrix,
     shape_half_extents,
+)
+from bodies.rotations import (
+    frame_from_normal_tangent,
+    matrix_to_quat,
+    quat_to_matrix,
+    rotation_about_x,
 )
 from genome.body import ModuleGene, path_name
 from genome.families import Family

@@ -26,6 +26,8 @@ from typing import Literal
 
 import numpy as np
 
+from bodies.rotations import quat_to_matrix
+
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 
@@ -165,18 +167,6 @@ class BodyPlan:
         return np.array([j.position_m[:2] for j in self.active_joints], dtype=float).reshape(-1, 2)
 
 
-def quat_to_matrix(q: Quat) -> np.ndarray:
-    """Rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = q
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 def shape_half_extents(shape: Shape) -> np.ndarray:
     """Half extents of the shape's bounding box in its own frame."""
     a, b, _ = shape.size_m
@@ -207,6 +197,5 @@ __all__ = [
     "Shape",
     "ShapeKind",
     "Vec3",
-    "quat_to_matrix",
     "shape_corners",
 ]

@@ -17,7 +17,8 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
-from bodies.plan import BodyPlan, Joint, Link, Quat, Shape, Vec3, quat_to_matrix
+from bodies.plan import BodyPlan, Joint, Link, Quat, Shape, Vec3
+from bodies.rotations import quat_to_matrix
 
 
 def plan_to_urdf(plan: BodyPlan, *, robot_name: str | None = None) -> str:

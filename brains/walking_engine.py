@@ -55,7 +55,8 @@ from functools import cached_property
 import numpy as np
 
 from bodies.biped import FAMILY, LEG_JOINTS, SIDES
-from bodies.biped_kinematics import LegGeometry, centre_of_mass_in_pose, leg_ik
+from bodies.biped_kinematics import LegGeometry, leg_ik
+from bodies.kinematics import centre_of_mass_in_pose
 from bodies.plan import BodyPlan
 from brains.base import BrainError, Sensors, check_parameters
 from brains.direct import DirectBrain

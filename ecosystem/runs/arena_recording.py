@@ -42,6 +42,7 @@ import numpy as np
 import rerun as rr
 
 from bodies.plan import BodyPlan
+from bodies.rotations import quat_multiply, quat_rotate, yaw_quat
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.arena_store import ArenaEvent, CensusRow
 from ecosystem.life.arena.resident import Resident
@@ -62,35 +63,6 @@ ORIGIN_RGBA = {"initial": (70, 130, 220, 255), "birth": (60, 200, 90, 255),
 MARKER_RADIUS_M = 0.08
 SHAPE_KINDS = ("box", "cylinder", "sphere")
 ENTITY_OF_KIND = {"box": "boxes", "cylinder": "cylinders", "sphere": "spheres"}
-
-
-# ---------------------------------------------------------------------- quaternions (x, y, z, w)
-
-
-def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton products ``a * b`` of (..., 4) quaternions (x, y, z, w)."""
-    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack([
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-        aw * bw - ax * bx - ay * by - az * bz,
-    ], axis=-1)
-
-
-def quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """(..., 3) vectors ``v`` rotated by unit quaternions ``q`` (..., 4)."""
-    u, w = q[..., :3], q[..., 3:]
-    t = 2.0 * _cross(u, v)
-    return np.asarray(v + w * t + _cross(u, t))
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross products of (..., 3) arrays (faster than ``np.cross`` on small arrays)."""
-    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
-    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
 
 
 # ---------------------------------------------------------------------- a robot's shapes
@@ -187,8 +159,7 @@ def shape_sets(plan: BodyPlan) -> list[ShapeSet]:
 def development_poses(plan: BodyPlan, x_m: float, y_m: float, yaw_rad: float) -> np.ndarray:
     """(L, 7) link frames of the plan at its development pose, turned by ``yaw_rad`` and moved to
     (``x_m``, ``y_m``): where a newborn shows until its first pose sample."""
-    half = 0.5 * yaw_rad
-    q = np.array([0.0, 0.0, math.sin(half), math.cos(half)])
+    q = np.array(yaw_quat(yaw_rad))
     origins = frame_origins(plan)
     poses = np.empty((len(origins), 7))
     poses[:, :3] = quat_rotate(np.broadcast_to(q, (len(origins), 4)), origins)

@@ -45,9 +45,9 @@ import rerun as rr
 import rerun.blueprint as rrb
 from scipy.spatial.transform import Rotation
 
+from bodies.kinematics import trajectory_link_motions
 from bodies.plan import BodyPlan, Shape
 from ecosystem.runs.blueprints import episode_blueprint
-from ecosystem.sim.kinematics import link_motions as forward_link_motions
 
 if TYPE_CHECKING:
     from ecosystem.sim.outcome import Outcome
@@ -148,7 +148,7 @@ class RerunRecorder:
         """
         prefix = self.prefix if prefix is None else prefix
         if link_motions is None:
-            link_motions = forward_link_motions(
+            link_motions = trajectory_link_motions(
                 plan, outcome.base_positions_m, outcome.base_orientations_xyzw,
                 outcome.joint_angles_rad,
             )

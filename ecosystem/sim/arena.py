@@ -33,16 +33,16 @@ from types import TracebackType
 
 import numpy as np
 
-from bodies.plan import BodyPlan, quat_to_matrix
-from brains.base import Controller, Sensors
+from bodies.plan import BodyPlan
+from bodies.rotations import link_frame_orientations, up_in_inertial_frame, up_z, yaw_quat
+from brains.base import Controller
 from ecosystem.sim.build import BuiltBody, build_body
+from ecosystem.sim.drive import RobotDrive
 from ecosystem.sim.episode import EpisodeSettings
 from ecosystem.sim.errors import SimError
-from ecosystem.sim.fitness import OK, invalid_reason
+from ecosystem.sim.robot_state import RobotState, link_frames, read_robot_state, write_robot_state
+from ecosystem.sim.validity import OK, TIPPED
 from ecosystem.sim.world import World
-
-TIPPED = "tipped"
-"""Reason of a robot whose base lay upside down for ``ArenaSettings.tipped_s``."""
 
 _WALL_FRICTION = 0.5
 
@@ -78,19 +78,6 @@ class ArenaSettings:
         return 0.5 * self.size_m
 
 
-@dataclass(frozen=True, kw_only=True)
-class RobotState:
-    """Physical state of one robot: base (inertial frame) pose and velocity, every joint's angle
-    and velocity in PyBullet joint order (fixed joints included, as zeros)."""
-
-    base_position_m: tuple[float, float, float]
-    base_orientation_xyzw: tuple[float, float, float, float]
-    base_linear_velocity_m_s: tuple[float, float, float]
-    base_angular_velocity_rad_s: tuple[float, float, float]
-    joint_angles_rad: tuple[float, ...]
-    joint_velocities_rad_s: tuple[float, ...]
-
-
 @dataclass(kw_only=True)
 class RobotRecord:
     """One robot in a snapshot: what :meth:`ArenaWorld.restore` needs to rebuild it."""
@@ -115,31 +102,6 @@ class ArenaSnapshot:
     robots: list[RobotRecord]
 
 
-@dataclass(frozen=True, eq=False)
-class _Drive:
-    """What a control step of one robot sends and reads, prepared once per built body."""
-
-    body_id: int
-    joints: list[int]
-    read: list[int]
-    """Active joints, then passive ones (read for the checks only)."""
-    forces: list[float]
-    gains: list[float]
-    zeros: list[float]
-
-    @property
-    def n(self) -> int:
-        return len(self.joints)
-
-    @classmethod
-    def of(cls, body: BuiltBody, position_gain: float) -> _Drive:
-        joints = list(body.joint_indices)
-        return cls(body_id=body.body_id, joints=joints,
-                   read=joints + list(body.passive_joint_indices),
-                   forces=list(body.max_torques_nm), gains=[position_gain] * len(joints),
-                   zeros=[0.0] * len(joints))
-
-
 @dataclass(eq=False)
 class ArenaRobot:
     """A robot living in the arena (mutable; owned by its :class:`ArenaWorld`)."""
@@ -147,7 +109,7 @@ class ArenaRobot:
     key: int
     plan: BodyPlan
     body: BuiltBody
-    drive: _Drive
+    drive: RobotDrive
     controller: Controller | None = None
     clock_s: float = 0.0
     """Time since its current controller was set (s); the controller's ``time_s``."""
@@ -192,7 +154,7 @@ class ArenaWorld:
         self._place(body, x_m, y_m, yaw_rad)
         robot = ArenaRobot(key=key, plan=plan, body=body, drive=self._drive(body))
         robot.settle_left_s = self.settings.episode.settle_s
-        robot.up_local = _up_in_inertial_frame(body)
+        robot.up_local = up_in_inertial_frame(body.base_com_orientation_xyzw)
         robot.position_m = self._base_position(robot)
         self.robots[key] = robot
         return robot
@@ -231,10 +193,9 @@ class ArenaWorld:
         at this step, as (key, reason), in key order (still in the world: the caller removes
         them)."""
         failed = []
-        limit = self.settings.episode.exploding_joint_speed_rad_s
         period = self.control_period_s
         for key, robot in self.robots.items():
-            reason = self._control(robot, period, limit)
+            reason = self._control(robot, period)
             if reason != OK:
                 failed.append((key, reason))
         self.world.step(self.settings.episode.steps_per_control)
@@ -244,105 +205,59 @@ class ArenaWorld:
             failed.extend(self._check_bases({key for key, _ in failed}))
         return sorted(failed)
 
-    def _control(self, robot: ArenaRobot, period: float, limit: float) -> str:
-        """Read, check and command one robot's joints; its reason (``"ok"`` if valid).
-
-        Lean on purpose (it runs for every robot at 60 Hz): one ``getJointStates`` and one
-        ``setJointMotorControlArray`` call, checks on Python floats, the robot's lists prepared
-        once (:class:`_Drive`)."""
-        pb, client, drive = self.world.pybullet, self.world.client, robot.drive
-        if drive.read:
-            states = pb.getJointStates(drive.body_id, drive.read, physicsClientId=client)
-            angle_list = [state[0] for state in states]
-            velocity_list = [state[1] for state in states]
-            finite = math.isfinite(sum(angle_list) + sum(velocity_list))
-            fastest = max(map(abs, velocity_list)) if finite else 0.0
-            if not (finite and fastest <= limit):
-                return self._invalid(0.0, 0.0, fastest, finite)
-        n = drive.n
-        if not n:
+    def _control(self, robot: ArenaRobot, period: float) -> str:
+        """One robot's control step (:class:`RobotDrive`): its controller once it has settled,
+        servos at zero before; its reason (``"ok"`` if valid)."""
+        drive = robot.drive
+        reason, angles, velocities = drive.read_joints()
+        if reason != OK:
+            return reason
+        if not drive.n:
             robot.settle_left_s -= period
             return OK
         if robot.settled and robot.controller is not None:
-            sensors = Sensors(
-                time_s=robot.clock_s,
-                joint_angles_rad=np.array(angle_list[:n]),
-                joint_velocities_rad_s=np.array(velocity_list[:n]),
-            )
-            target_list = np.asarray(robot.controller.control(period, sensors), float).tolist()
+            sensors = drive.sensors(robot.clock_s, angles, velocities)
+            try:
+                reason, targets = drive.targets(robot.controller, period, sensors)
+            except SimError as error:
+                raise SimError(f"robot {robot.key}: {error}") from error
             robot.clock_s += period
-            if len(target_list) != n:
-                raise SimError(
-                    f"robot {robot.key}: the controller returned {len(target_list)} targets for "
-                    f"{n} active joints"
-                )
-            if not math.isfinite(sum(target_list)):
-                return self._invalid(0.0, 0.0, 0.0, False)
+            if reason != OK:
+                return reason
         else:
             robot.settle_left_s -= period
-            target_list = drive.zeros
-        pb.setJointMotorControlArray(
-            drive.body_id, drive.joints, pb.POSITION_CONTROL, targetPositions=target_list,
-            forces=drive.forces, positionGains=drive.gains, physicsClientId=client,
-        )
+            targets = drive.zeros
+        drive.send(targets)
         return OK
 
     def _check_bases(self, already_failed: set[int]) -> list[tuple[int, str]]:
         """Read every base pose; travel, height and tipping checks."""
-        episode, settings = self.settings.episode, self.settings
-        per_check = episode.controls_per_check
-        period_s = self.control_period_s * per_check
-        get_base, client = self.world.pybullet.getBasePositionAndOrientation, self.world.client
+        settings = self.settings
+        period_s = self.control_period_s * settings.episode.controls_per_check
         failed = []
         for key, robot in self.robots.items():
-            position, orientation = get_base(robot.drive.body_id, physicsClientId=client)
-            travel = math.dist(position, robot.position_m)
+            position, orientation = robot.drive.base_pose()
+            reason = robot.drive.rules.base(position, robot.position_m)
             robot.position_m = (float(position[0]), float(position[1]), float(position[2]))
             if key in already_failed:
                 continue
-            reason = invalid_reason(
-                base_step_m=travel, base_height_m=robot.position_m[2], max_joint_speed_rad_s=0.0,
-                period_s=period_s, flung_speed_m_s=episode.flung_speed_m_s,
-                flung_height_m=episode.flung_height_m,
-                exploding_joint_speed_rad_s=episode.exploding_joint_speed_rad_s,
-            )
             if reason == OK and settings.tipped_s > 0.0:
-                up_z = float((quat_to_matrix(orientation) @ robot.up_local)[2])
-                robot.upside_down_s = robot.upside_down_s + period_s if up_z < 0.0 else 0.0
+                upside_down = up_z(orientation, robot.up_local) < 0.0
+                robot.upside_down_s = robot.upside_down_s + period_s if upside_down else 0.0
                 if robot.upside_down_s >= settings.tipped_s:
                     reason = TIPPED
             if reason != OK:
                 failed.append((key, reason))
         return failed
 
-    def _invalid(self, travel_m: float, height_m: float, fastest: float, finite: bool) -> str:
-        e = self.settings.episode
-        return invalid_reason(
-            base_step_m=travel_m, base_height_m=height_m, max_joint_speed_rad_s=fastest,
-            joints_finite=finite, period_s=e.control_period_s, flung_speed_m_s=e.flung_speed_m_s,
-            flung_height_m=e.flung_height_m,
-            exploding_joint_speed_rad_s=e.exploding_joint_speed_rad_s,
-        )
-
     # ------------------------------------------------------------------ link poses
 
     def link_poses(self, key: int) -> np.ndarray:
         """(L, 7) world frame (position, quaternion xyzw) of every link of robot ``key``'s plan,
         base first (the base link frame, not its inertial frame)."""
-        robot = self.robots[key]
-        body = robot.body
-        position, orientation = self.world.call("getBasePositionAndOrientation", body.body_id)
-        poses = np.empty((len(robot.plan.links), 7))
-        principal = quat_to_matrix(body.base_com_orientation_xyzw)
-        base_rot = quat_to_matrix(orientation) @ principal.T
-        poses[0, :3] = position
-        poses[0, 3:] = _matrix_to_quat(base_rot)
-        if len(robot.plan.links) > 1:
-            states = self.world.call(
-                "getLinkStates", body.body_id, list(range(len(robot.plan.links) - 1)),
-                computeForwardKinematics=True,
-            )
-            poses[1:] = [(*st[4], *st[5]) for st in states]
+        body = self.robots[key].body
+        poses = link_frames(self.world, body)
+        poses[:1, 3:] = link_frame_orientations(poses[:1, 3:], body.base_com_orientation_xyzw)
         return poses
 
     # ------------------------------------------------------------------ checkpoints
@@ -364,19 +279,19 @@ class ArenaWorld:
         self.time_s, self.step_index = snapshot.time_s, snapshot.step_index
         for record in snapshot.robots:
             body = build_body(self.world, record.plan, position_gain=episode.position_gain)
-            _set_state(self.world, body, record.state)
+            write_robot_state(self.world, body, record.state)
             robot = ArenaRobot(
                 key=record.key, plan=record.plan, body=body, drive=self._drive(body),
                 controller=record.controller,
                 clock_s=record.clock_s, settle_left_s=record.settle_left_s,
                 upside_down_s=record.upside_down_s, position_m=record.position_m,
-                up_local=_up_in_inertial_frame(body),
+                up_local=up_in_inertial_frame(body.base_com_orientation_xyzw),
             )
             self.robots[record.key] = robot
 
     def _record(self, robot: ArenaRobot) -> RobotRecord:
         return RobotRecord(
-            key=robot.key, plan=robot.plan, state=_get_state(self.world, robot.body),
+            key=robot.key, plan=robot.plan, state=read_robot_state(self.world, robot.body),
             controller=robot.controller, clock_s=robot.clock_s,
             settle_left_s=robot.settle_left_s, upside_down_s=robot.upside_down_s,
             position_m=robot.position_m,
@@ -410,12 +325,15 @@ class ArenaWorld:
         c, s = math.cos(yaw_rad), math.sin(yaw_rad)
         px, py, pz = position
         moved = [c * px - s * py + x_m, s * px + c * py + y_m, pz]
-        yaw = (0.0, 0.0, math.sin(0.5 * yaw_rad), math.cos(0.5 * yaw_rad))
-        turned = self.world.call("multiplyTransforms", [0, 0, 0], yaw, [0, 0, 0], orientation)[1]
+        turned = self.world.call(
+            "multiplyTransforms", [0, 0, 0], yaw_quat(yaw_rad), [0, 0, 0], orientation
+        )[1]
         self.world.call("resetBasePositionAndOrientation", body.body_id, moved, turned)
 
-    def _drive(self, body: BuiltBody) -> _Drive:
-        return _Drive.of(body, self.settings.episode.position_gain)
+    def _drive(self, body: BuiltBody) -> RobotDrive:
+        episode = self.settings.episode
+        return RobotDrive(self.world, body, position_gain=episode.position_gain,
+                          rules=episode.validity_rules)
 
     def _base_position(self, robot: ArenaRobot) -> tuple[float, float, float]:
         position, _ = self.world.call("getBasePositionAndOrientation", robot.body.body_id)
@@ -436,52 +354,10 @@ class ArenaWorld:
         self.close()
 
 
-def _up_in_inertial_frame(body: BuiltBody) -> np.ndarray:
-    """The development pose's world z axis in the base's inertial frame (which PyBullet
-    reports): the base link frame is world-aligned at the development pose."""
-    principal = quat_to_matrix(body.base_com_orientation_xyzw)
-    return principal.T @ np.array([0.0, 0.0, 1.0])
-
-
-def _matrix_to_quat(rot: np.ndarray) -> tuple[float, float, float, float]:
-    from scipy.spatial.transform import Rotation
-
-    x, y, z, w = Rotation.from_matrix(rot).as_quat()
-    return (float(x), float(y), float(z), float(w))
-
-
-def _get_state(world: World, body: BuiltBody) -> RobotState:
-    position, orientation = world.call("getBasePositionAndOrientation", body.body_id)
-    linear, angular = world.call("getBaseVelocity", body.body_id)
-    n = world.call("getNumJoints", body.body_id)
-    states = world.call("getJointStates", body.body_id, list(range(n))) if n else []
-    return RobotState(
-        base_position_m=tuple(position),
-        base_orientation_xyzw=tuple(orientation),
-        base_linear_velocity_m_s=tuple(linear),
-        base_angular_velocity_rad_s=tuple(angular),
-        joint_angles_rad=tuple(float(st[0]) for st in states),
-        joint_velocities_rad_s=tuple(float(st[1]) for st in states),
-    )
-
-
-def _set_state(world: World, body: BuiltBody, state: RobotState) -> None:
-    world.call("resetBasePositionAndOrientation", body.body_id, list(state.base_position_m),
-               list(state.base_orientation_xyzw))
-    world.call("resetBaseVelocity", body.body_id, list(state.base_linear_velocity_m_s),
-               list(state.base_angular_velocity_rad_s))
-    for index, (angle, velocity) in enumerate(
-        zip(state.joint_angles_rad, state.joint_velocities_rad_s, strict=True)
-    ):
-        world.call("resetJointState", body.body_id, index, angle, velocity)
-
-
 __all__ = [
-    "TIPPED",
     "ArenaRobot",
     "ArenaSettings",
     "ArenaSnapshot",
     "ArenaWorld",
     "RobotRecord",
-    "RobotState",
 ]

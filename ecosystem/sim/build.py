@@ -37,7 +37,8 @@ from itertools import combinations
 
 import numpy as np
 
-from bodies.plan import BodyPlan, Link, Shape, quat_to_matrix
+from bodies.plan import BodyPlan, Link, Shape
+from bodies.rotations import quat_to_matrix
 from ecosystem.sim.errors import SimError
 from ecosystem.sim.world import BODY_FRICTION, World
 

@@ -49,21 +49,18 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan
-from brains.base import Controller, Sensors
+from bodies.rotations import link_frame_orientations, tilt_angles
+from brains.base import Controller
 from ecosystem.sim.boom import Boom, BoomMount
 from ecosystem.sim.build import DEFAULT_POSITION_GAIN, BuiltBody, build_body
+from ecosystem.sim.drive import RobotDrive
 from ecosystem.sim.errors import SimError
-from ecosystem.sim.fitness import (
-    NAN,
-    NEEDS_TILT,
-    OK,
-    check_fitness_name,
-    invalid_reason,
-    trajectory_fitness,
-)
+from ecosystem.sim.fitness import NEEDS_TILT, check_fitness_name, trajectory_fitness
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import RECORDING_SAMPLE_HZ, EpisodeRecorder
-from ecosystem.sim.walk_fitness import WalkSettings, has_fallen, tilt_angles
+from ecosystem.sim.robot_state import link_frames
+from ecosystem.sim.validity import OK, ValidityRules
+from ecosystem.sim.walk_fitness import WalkSettings, has_fallen
 from ecosystem.sim.world import World, WorldSettings
 
 CHECK_HZ = 10.0
@@ -142,6 +139,17 @@ class EpisodeSettings:
             )
 
     @property
+    def validity_rules(self) -> ValidityRules:
+        """The limits of a valid robot, its base checked every :attr:`controls_per_check`
+        control steps."""
+        return ValidityRules(
+            max_joint_speed_rad_s=self.exploding_joint_speed_rad_s,
+            max_base_travel_m=self.flung_speed_m_s * self.control_period_s
+            * self.controls_per_check,
+            max_base_height_m=self.flung_height_m,
+        )
+
+    @property
     def control_period_s(self) -> float:
         """Control period (s) = timestep_s * steps_per_control."""
         return self.timestep_s * self.steps_per_control
@@ -194,7 +202,7 @@ class _Samples:
         """The base pose at every control step (only for fitness functions that need it)."""
 
     def add(
-        self, t: float, pose: tuple[Any, Any], angles: np.ndarray, targets: np.ndarray
+        self, t: float, pose: tuple[Any, Any], angles: np.ndarray, targets: list[float]
     ) -> int:
         row = self.count
         self.times[row] = t
@@ -235,6 +243,8 @@ class Simulation:
             self.body: BuiltBody = build_body(
                 world, plan, position_gain=self.settings.position_gain
             )
+            self.drive = RobotDrive(world, self.body, position_gain=self.settings.position_gain,
+                                    rules=self.settings.validity_rules)
             self.boom: BoomMount | None = (
                 BoomMount(world, self.body, self.settings.boom)
                 if self.settings.boom is not None else None
@@ -273,89 +283,55 @@ class Simulation:
     def _loop(
         self, controller: Controller, seconds: float, with_links: bool
     ) -> tuple[_Samples, str, int]:
-        """The per-step loop, lean on purpose: local names, one PyBullet call per kind of state,
-        checks on Python floats, numpy only where the controller needs arrays."""
-        s = self.settings
-        pb, client, body = self.world.pybullet, self.world.client, self.body.body_id
-        joints = list(self.body.joint_indices)
-        n_joints, passive = len(joints), bool(self.body.passive_joint_indices)
-        read = joints + list(self.body.passive_joint_indices)  # passive ones: checks only
+        """The control steps of one run (the robot's own step is its :class:`RobotDrive`'s):
+        local names, the base pose read only when it is checked or sampled or its tilt
+        needed."""
+        s, drive = self.settings, self.drive
         n_control, per_sample = s.control_steps(seconds), s.controls_per_sample
         samples = _Samples(
             n_control // per_sample + 1 + (1 if n_control % per_sample else 0),
-            n_joints, len(self.plan.links), with_links,
+            drive.n, len(self.plan.links), with_links,
         )
-        get_states, get_base = pb.getJointStates, pb.getBasePositionAndOrientation
-        send, step, mode = pb.setJointMotorControlArray, pb.stepSimulation, pb.POSITION_CONTROL
-        control = controller.control
-        forces, gains = list(self.body.max_torques_nm), [s.position_gain] * n_joints
+        step, client = self.world.pybullet.stepSimulation, self.world.client
         period, steps_per_control = s.control_period_s, s.steps_per_control
-        per_check = s.controls_per_check
-        max_travel, max_height = s.flung_speed_m_s * period * per_check, s.flung_height_m
-        max_joint_speed = s.exploding_joint_speed_rad_s
-        locked = list(s.locked_joints)
-        held = self._joint_state()[0][locked]
-        targets, angle_list, velocity_list = np.zeros(n_joints), [], []
-        pose = get_base(body, physicsClientId=client)
-        last_x, last_y, last_z = pose[0]
+        per_check, rules = s.controls_per_check, drive.rules
+        drive.locked = list(s.locked_joints)
+        drive.held = np.array(drive.read_joints()[1])[drive.locked]
+        targets: list[float] = [0.0] * drive.n
+        pose = drive.base_pose()
+        checked = pose[0]
         reason, i = OK, 0
         every_pose = s.fitness in NEEDS_TILT
         poses = samples.control_poses
         watch_fall, fall_checked = s.stop_at_fall, 0
         for i in range(n_control + 1):
-            if read:
-                states = get_states(body, read, physicsClientId=client)
-                angle_list = [state[0] for state in states]
-                velocity_list = [state[1] for state in states]
-            finite = math.isfinite(sum(angle_list) + sum(velocity_list))
-            fastest = max(map(abs, velocity_list)) if finite and read else 0.0
-            if not (finite and fastest <= max_joint_speed):
-                reason = self._invalid(0.0, 0.0, fastest, finite)
+            reason, angle_list, velocity_list = drive.read_joints()
+            if reason != OK:
                 break
-            if passive:
-                angle_list, velocity_list = angle_list[:n_joints], velocity_list[:n_joints]
             last = i == n_control  # the final state is always sampled and checked
             sample, check = last or i % per_sample == 0, last or i % per_check == 0
             if sample or check or every_pose:
-                pose = get_base(body, physicsClientId=client)
+                pose = drive.base_pose()
                 if every_pose:
                     poses.append(pose)
             if check:
-                x, y, z = pose[0]
-                travel = math.hypot(x - last_x, y - last_y, z - last_z)
-                if not (travel <= max_travel and z <= max_height):
-                    reason = self._invalid(travel / per_check, z, fastest, finite)
+                reason = rules.base(pose[0], checked)
+                if reason != OK:
                     break
-                last_x, last_y, last_z = x, y, z
+                checked = pose[0]
                 if watch_fall and not last:
                     last = self._fall_seen(poses, fall_checked)  # a fall ends the episode here
                     fall_checked = len(poses)
-            angles, velocities = np.array(angle_list), np.array(velocity_list)
+            sensors = drive.sensors(i * period, angle_list, velocity_list)
             if last:
-                self._sample(samples, i * period, pose, angles, targets)
+                self._sample(samples, i * period, pose, sensors.joint_angles_rad, targets)
                 break
-            targets = np.asarray(
-                control(period, Sensors(time_s=i * period, joint_angles_rad=angles,
-                                        joint_velocities_rad_s=velocities)),
-                dtype=float,
-            )
-            if locked:
-                targets = targets.copy()
-                targets[locked] = held
-            target_list = targets.tolist()
-            if len(target_list) != n_joints:
-                raise SimError(
-                    f"the controller returned {len(target_list)} targets for "
-                    f"{n_joints} active joints"
-                )
-            if not math.isfinite(sum(target_list)):
-                reason = NAN
+            reason, targets = drive.targets(controller, period, sensors)
+            if reason != OK:
                 break
             if sample:
-                self._sample(samples, i * period, pose, angles, targets)
-            if joints:
-                send(body, joints, mode, targetPositions=target_list, forces=forces,
-                     positionGains=gains, physicsClientId=client)
+                self._sample(samples, i * period, pose, sensors.joint_angles_rad, targets)
+            drive.send(targets)
             for _ in range(steps_per_control):
                 step(physicsClientId=client)
         self.time_s += i * period
@@ -368,44 +344,13 @@ class Simulation:
         start_height = float(poses[0][0][2])
         return bool(len(heights)) and has_fallen(tilts, heights, start_height, self.settings.walk)
 
-    def _invalid(self, travel_m: float, height_m: float, fastest_rad_s: float, finite: bool) -> str:
-        s = self.settings
-        return invalid_reason(
-            base_step_m=travel_m, base_height_m=height_m, max_joint_speed_rad_s=fastest_rad_s,
-            joints_finite=finite, period_s=s.control_period_s, flung_speed_m_s=s.flung_speed_m_s,
-            flung_height_m=s.flung_height_m,
-            exploding_joint_speed_rad_s=s.exploding_joint_speed_rad_s,
-        )
-
-    def _joint_state(self) -> tuple[np.ndarray, np.ndarray]:
-        """(angles, velocities) of the active joints now."""
-        if not self.body.joint_indices:
-            return np.zeros(0), np.zeros(0)
-        states = self.world.call("getJointStates", self.body.body_id, list(self.body.joint_indices))
-        return np.array([st[0] for st in states]), np.array([st[1] for st in states])
-
     def _sample(
         self, samples: _Samples, t: float, pose: tuple[Any, Any], angles: np.ndarray,
-        targets: np.ndarray,
+        targets: list[float],
     ) -> None:
         row = samples.add(t, pose, angles, targets)
-        if samples.links is None:
-            return
-        samples.links[row, 0, :3] = pose[0]
-        samples.links[row, 0, 3:] = pose[1]
-        if len(self.plan.links) > 1:
-            states = self.world.call(
-                "getLinkStates", self.body.body_id, list(range(len(self.plan.links) - 1)),
-                computeForwardKinematics=True,
-            )
-            samples.links[row, 1:] = [(*st[4], *st[5]) for st in states]
-
-    def _base_frame_orientations(self, inertial_xyzw: np.ndarray) -> np.ndarray:
-        """Base link frame orientations from PyBullet's base inertial-frame orientations."""
-        if len(inertial_xyzw) == 0:
-            return inertial_xyzw
-        principal = Rotation.from_quat(self.body.base_com_orientation_xyzw)
-        return (Rotation.from_quat(inertial_xyzw) * principal.inv()).as_quat()
+        if samples.links is not None:
+            samples.links[row] = link_frames(self.world, self.body)
 
     def _link_motions(self, frames: np.ndarray) -> np.ndarray:
         """(n, L, 7) rigid motions (translation, quaternion) from the development pose.
@@ -416,7 +361,7 @@ class Simulation:
         motions = frames.copy()
         if len(frames) == 0:
             return motions
-        motions[:, 0, 3:] = self._base_frame_orientations(frames[:, 0, 3:])
+        motions[:, 0, 3:] = self._base_frames(frames[:, 0, 3:])
         origins = self.body.frame_origins_m - np.array([0.0, 0.0, self.body.lift_m])
         flat = motions.reshape(-1, 7)
         rotated = Rotation.from_quat(flat[:, 3:]).apply(np.tile(origins, (len(frames), 1)))
@@ -438,7 +383,7 @@ class Simulation:
             seconds_simulated=seconds,
             times_s=samples.times[:n],
             base_positions_m=positions,
-            base_orientations_xyzw=self._base_frame_orientations(samples.orientations[:n]),
+            base_orientations_xyzw=self._base_frames(samples.orientations[:n]),
             joint_angles_rad=samples.angles[:n],
             joint_targets_rad=samples.targets[:n],
             wall_s=wall_s,
@@ -454,11 +399,15 @@ class Simulation:
         terms = {**outcome.terms, "boom_travel_m": travel_m, "boom_speed_cm_s": speed}
         return replace(outcome, terms=terms)
 
+    def _base_frames(self, inertial_xyzw: np.ndarray) -> np.ndarray:
+        """Base link frame orientations (n, 4) from PyBullet's base inertial-frame ones."""
+        return link_frame_orientations(inertial_xyzw, self.body.base_com_orientation_xyzw)
+
     def _tilt_series(self, poses: list[tuple[Any, Any]]) -> tuple[np.ndarray, np.ndarray]:
         """(tilt angles (n, 3), base heights (n,)) of the base poses read at control steps."""
         if not poses:
             return np.zeros((0, 3)), np.zeros(0)
-        quats = self._base_frame_orientations(np.array([pose[1] for pose in poses]))
+        quats = self._base_frames(np.array([pose[1] for pose in poses]))
         return tilt_angles(quats), np.array([pose[0][2] for pose in poses])
 
     def close(self) -> None:

@@ -1,4 +1,4 @@
-"""Fitness of an episode from its sampled base trajectory, and the validity checks.
+"""Fitness of an episode from its sampled base trajectory.
 
 The default fitness is the speed of paper 001 (RoboGen/YaMoR experiments):
 ``R = 100 * sqrt(dx^2 + dy^2) / dt`` in cm/s, where ``dx``, ``dy`` are the planar displacement (m)
@@ -6,10 +6,7 @@ of the base between the start of the episode (after settling) and its end, and `
 evaluation time (s). Fitness ``"walk"`` is paper 003's speed and stability
 (:mod:`ecosystem.sim.walk_fitness`); its terms join the speed terms.
 
-An episode is *invalid* when the physics left the plausible: a NaN anywhere (``"nan"``), the base
-faster than a robot of this kind can move or flying high (``"flung"``), or a joint spinning faster
-than any servo can (``"exploding"``, typically from interpenetrating links). Invalid episodes get
-fitness 0 and the reason.
+An invalid episode (:mod:`ecosystem.sim.validity`) gets fitness 0 and its reason.
 """
 
 from __future__ import annotations
@@ -20,12 +17,8 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 from ecosystem.sim.errors import SimError
+from ecosystem.sim.validity import OK
 from ecosystem.sim.walk_fitness import WalkSettings, walk_fitness, walk_terms
-
-OK = "ok"
-NAN = "nan"
-FLUNG = "flung"
-EXPLODING = "exploding"
 
 
 def speed_terms(base_positions_m: np.ndarray, duration_s: float) -> dict[str, float]:
@@ -92,44 +85,10 @@ def trajectory_fitness(
     return fitness, terms
 
 
-def invalid_reason(
-    *,
-    base_step_m: float,
-    base_height_m: float,
-    max_joint_speed_rad_s: float,
-    joints_finite: bool = True,
-    period_s: float,
-    flung_speed_m_s: float,
-    flung_height_m: float,
-    exploding_joint_speed_rad_s: float,
-) -> str:
-    """``"ok"`` or why the state is invalid. ``base_step_m``: base travel in the last ``period_s``.
-
-    Written with ``not (x <= limit)`` so that a NaN anywhere fails the check.
-    """
-    if not (
-        joints_finite
-        and math.isfinite(base_step_m)
-        and math.isfinite(base_height_m)
-        and math.isfinite(max_joint_speed_rad_s)
-    ):
-        return NAN
-    if not (base_step_m <= flung_speed_m_s * period_s and base_height_m <= flung_height_m):
-        return FLUNG
-    if not max_joint_speed_rad_s <= exploding_joint_speed_rad_s:
-        return EXPLODING
-    return OK
-
-
 __all__ = [
-    "EXPLODING",
     "FITNESS_FUNCTIONS",
-    "FLUNG",
-    "NAN",
     "NEEDS_TILT",
-    "OK",
     "check_fitness_name",
-    "invalid_reason",
     "speed_fitness",
     "speed_terms",
     "trajectory_fitness",

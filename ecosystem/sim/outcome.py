@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.sim.fitness import OK
+from ecosystem.sim.validity import OK
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)

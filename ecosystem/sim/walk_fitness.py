@@ -7,7 +7,7 @@ time), ``sigma_fb`` and ``sigma_lr`` the variances (rad^2) of the body's forward
 left-right tilt angles over the evaluation. The paper measured them with the inertial sensor in
 the robot's back; here they are the base link's (pelvis's) tilt, read at every control step:
 the body's up axis, turned into its own heading (yaw removed), gives
-``fb = atan2(up_x, up_z)`` and ``lr = atan2(up_y, up_z)``.
+``fb = atan2(up_x, up_z)`` and ``lr = atan2(up_y, up_z)`` (:func:`bodies.rotations.tilt_angles`).
 
 The robot has *fallen* when its tilt from the vertical exceeds ``fall_tilt_rad`` or its base
 sinks below ``fall_height_fraction`` of its starting height at any control step.
@@ -51,32 +51,12 @@ class WalkSettings:
                 raise SimError(f"WalkSettings.{name} must be > 0, got {value}")
 
 
-def tilt_angles(orientations_xyzw: np.ndarray) -> np.ndarray:
-    """(n, 3) forward-back tilt, left-right tilt and tilt from the vertical (rad) of base
-    orientations (n, 4; x, y, z, w)."""
-    from scipy.spatial.transform import Rotation  # 0.25 s: not at the import of the CLI parser
-
-    quats = np.asarray(orientations_xyzw, dtype=float).reshape(-1, 4)
-    if len(quats) == 0:
-        return np.zeros((0, 3))
-    rotations = Rotation.from_quat(quats)
-    up = rotations.apply([0.0, 0.0, 1.0])
-    forward = rotations.apply([1.0, 0.0, 0.0])
-    yaw = np.arctan2(forward[:, 1], forward[:, 0])
-    cos, sin = np.cos(yaw), np.sin(yaw)
-    up_x = cos * up[:, 0] + sin * up[:, 1]
-    up_y = -sin * up[:, 0] + cos * up[:, 1]
-    return np.column_stack([
-        np.arctan2(up_x, up[:, 2]), np.arctan2(up_y, up[:, 2]),
-        np.arccos(np.clip(up[:, 2], -1.0, 1.0)),
-    ])
-
-
 def has_fallen(
     tilts_rad: np.ndarray, heights_m: np.ndarray, start_height_m: float, settings: WalkSettings
 ) -> bool:
-    """Whether any step of a tilt series (n >= 1, 3 as :func:`tilt_angles`; rad) and its base
-    heights (n,; m) is a fall: tilted too far, or sunk below the fraction of ``start_height_m``.
+    """Whether any step of a tilt series (n >= 1, 3 as :func:`bodies.rotations.tilt_angles`;
+    rad) and its base heights (n,; m) is a fall: tilted too far, or sunk below the fraction of
+    ``start_height_m``.
 
     A fall stays a fall: whatever follows it, :func:`walk_fitness` is 0.
     """
@@ -93,9 +73,9 @@ def walk_terms(
     duration_s: float,
     settings: WalkSettings,
 ) -> dict[str, float]:
-    """The terms of the walk fitness from a tilt series (n, 3 as :func:`tilt_angles`; rad), the
-    base heights (n,; m) at the same steps, the forward displacement (m) and the evaluation time
-    (s)."""
+    """The terms of the walk fitness from a tilt series (n, 3 as
+    :func:`bodies.rotations.tilt_angles`; rad), the base heights (n,; m) at the same steps, the
+    forward displacement (m) and the evaluation time (s)."""
     tilts = np.asarray(tilts_rad, dtype=float).reshape(-1, 3)
     heights = np.asarray(heights_m, dtype=float).reshape(-1)
     speed = 100.0 * dx_m / duration_s if duration_s > 0.0 else 0.0
@@ -122,4 +102,4 @@ def walk_fitness(terms: Mapping[str, float]) -> float:
     return float(terms["speed_score"] + terms["stability_score"])
 
 
-__all__ = ["WalkSettings", "has_fallen", "tilt_angles", "walk_fitness", "walk_terms"]
+__all__ = ["WalkSettings", "has_fallen", "walk_fitness", "walk_terms"]

@@ -6,14 +6,9 @@ import numpy as np
 import pytest
 
 from bodies.biped import DEFAULT_DESIGN, biped_plan
-from bodies.biped_kinematics import (
-    LegGeometry,
-    centre_of_mass_in_pose,
-    leg_fk,
-    leg_ik,
-    link_motions,
-    rotation,
-)
+from bodies.biped_kinematics import LegGeometry, leg_fk, leg_ik
+from bodies.kinematics import centre_of_mass_in_pose, link_motions
+from bodies.rotations import axis_angle_matrix
 
 LEG = LegGeometry.of()
 Z = np.array([0.0, 0.0, 1.0])
@@ -32,7 +27,7 @@ def _targets(seed: int, n: int) -> list[tuple[np.ndarray, float]]:
 def test_ik_then_leg_fk_reaches_the_target_with_a_flat_turned_foot(target, yaw) -> None:
     ankle, foot = leg_fk(LEG, leg_ik(LEG, target, yaw))
     np.testing.assert_allclose(ankle, target, atol=1e-12)
-    np.testing.assert_allclose(foot, rotation(Z, yaw), atol=1e-12)
+    np.testing.assert_allclose(foot, axis_angle_matrix(Z, yaw), atol=1e-12)
 
 
 @pytest.mark.parametrize("side", [0, 1])
@@ -49,7 +44,7 @@ def test_ik_agrees_with_the_plan_pybullet_builds(side: int) -> None:
         r, t = motions[ankle_joint.child_link]
         np.testing.assert_allclose(r @ np.array(ankle_joint.position_m) + t - hip, target,
                                    atol=1e-12)
-        np.testing.assert_allclose(motions[foot_link][0], rotation(Z, yaw), atol=1e-12)
+        np.testing.assert_allclose(motions[foot_link][0], axis_angle_matrix(Z, yaw), atol=1e-12)
 
 
 def test_angles_of_a_flat_foot_pose_survive_fk_then_ik() -> None:

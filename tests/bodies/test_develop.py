@@ -10,7 +10,8 @@ import pytest
 
 from bodies.develop import DevelopLimits, develop
 from bodies.geometry import overlapping_module_pairs
-from bodies.plan import BodyPlan, quat_to_matrix, shape_corners, shape_half_extents
+from bodies.plan import BodyPlan, shape_corners, shape_half_extents
+from bodies.rotations import quat_to_matrix
 from genome.body import BodyGenome, BodyLimits, ModuleGene, count_modules, random_body
 from genome.errors import GenomeError
 

@@ -9,7 +9,8 @@ import pytest
 
 from bodies.inertia import principal_inertias, shapes_inertia, solid_moments
 from bodies.locokit import quadruped_plan
-from bodies.plan import Link, Quat, Shape, Vec3, quat_to_matrix
+from bodies.plan import Link, Quat, Shape, Vec3
+from bodies.rotations import quat_to_matrix
 
 HALF = math.sqrt(0.5)
 

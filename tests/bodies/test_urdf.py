@@ -88,7 +88,7 @@ def test_urdf_is_well_formed_and_named() -> None:
 def test_rpy_reproduces_the_rotation_also_at_gimbal_lock() -> None:
     from scipy.spatial.transform import Rotation
 
-    from bodies.plan import quat_to_matrix
+    from bodies.rotations import quat_to_matrix
     from bodies.urdf import quat_to_rpy
 
     locked = Rotation.from_euler("y", 90, degrees=True) * Rotation.from_euler("x", 30, degrees=True)
@@ -108,7 +108,7 @@ def test_urdf_links_sit_where_the_plan_puts_them(pybullet: Any, tmp_path: Path) 
     file's inertia by one computed from the collision shapes.)"""
     from scipy.spatial.transform import Rotation
 
-    from ecosystem.sim.kinematics import link_motions
+    from bodies.kinematics import trajectory_link_motions
 
     pb, client = pybullet
     rng = np.random.default_rng(5)
@@ -119,8 +119,8 @@ def test_urdf_links_sit_where_the_plan_puts_them(pybullet: Any, tmp_path: Path) 
         angles = rng.uniform(-0.8, 0.8, len(plan.active_joints))
         for joint, angle in zip(plan.active_joints, angles, strict=True):
             pb.resetJointState(body, joint.child_link - 1, float(angle), physicsClientId=client)
-        motions = link_motions(plan, np.array([plan.links[0].com_m]),
-                               np.array([[0.0, 0.0, 0.0, 1.0]]), angles[None])[0]
+        motions = trajectory_link_motions(plan, np.array([plan.links[0].com_m]),
+                                          np.array([[0.0, 0.0, 0.0, 1.0]]), angles[None])[0]
         for index, link in enumerate(plan.links):
             if index == 0:
                 com, frame = pb.getBasePositionAndOrientation(body, physicsClientId=client)

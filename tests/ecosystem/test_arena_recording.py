@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
+from bodies.kinematics import trajectory_link_motions
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from ecosystem.experiment.arena_config import ArenaConfig
@@ -24,7 +25,6 @@ from ecosystem.runs.arena_recording import (
     frame_origins,
     shape_sets,
 )
-from ecosystem.sim.kinematics import link_motions
 
 Rows = dict[str, list[tuple[frozenset[str], float | None]]]
 
@@ -133,7 +133,7 @@ def test_shapes_follow_the_link_frames_of_forward_kinematics() -> None:
     rng = np.random.default_rng(3)
     angles = rng.uniform(-0.8, 0.8, (1, len(plan.active_joints)))
     q = np.array([[0.1, -0.2, 0.3, 0.9]]) / np.linalg.norm([0.1, -0.2, 0.3, 0.9])
-    motions = link_motions(plan, np.array([[0.4, -1.0, 0.2]]), q, angles)[0]
+    motions = trajectory_link_motions(plan, np.array([[0.4, -1.0, 0.2]]), q, angles)[0]
     from scipy.spatial.transform import Rotation
 
     rotations = Rotation.from_quat(motions[:, 3:])

@@ -10,8 +10,9 @@ import pytest
 
 from bodies.library import reference_plan
 from brains import make_brain
-from ecosystem.sim.arena import TIPPED, ArenaSettings, ArenaWorld
+from ecosystem.sim.arena import ArenaSettings, ArenaWorld
 from ecosystem.sim.errors import SimError
+from ecosystem.sim.validity import TIPPED
 
 
 def _gecko_world(n: int, seed: int = 0) -> ArenaWorld:

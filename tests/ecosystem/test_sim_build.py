@@ -175,7 +175,7 @@ def test_frames_match_numpy_kinematics_for_rotated_inertia_and_deep_chains() -> 
     from scipy.spatial.transform import Rotation
 
     from bodies.develop import develop
-    from ecosystem.sim.kinematics import link_motions
+    from bodies.kinematics import trajectory_link_motions
     from genome.body import BodyLimits, random_body
 
     rng = np.random.default_rng(11)
@@ -195,8 +195,8 @@ def test_frames_match_numpy_kinematics_for_rotated_inertia_and_deep_chains() -> 
             position, inertial = world.call("getBasePositionAndOrientation", body.body_id)
             base = Rotation.from_quat(inertial) * Rotation.from_quat(
                 body.base_com_orientation_xyzw).inv()
-            motions = link_motions(plan, np.array([position]), base.as_quat()[None],
-                                   angles[None])[0]
+            motions = trajectory_link_motions(plan, np.array([position]), base.as_quat()[None],
+                                              angles[None])[0]
             for i, link in enumerate(plan.links[1:], start=1):
                 state = world.call("getLinkState", body.body_id, i - 1,
                                    computeForwardKinematics=True)

@@ -10,12 +10,12 @@ import pickle
 import numpy as np
 import pytest
 
+from bodies.kinematics import trajectory_link_motions
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from brains.base import Sensors
 from ecosystem.sim.episode import EpisodeSettings, Outcome, Simulation, run_episode
 from ecosystem.sim.errors import SimError
-from ecosystem.sim.kinematics import link_motions
 from ecosystem.sim.world import World
 from tests.ecosystem import toy_plans
 
@@ -215,8 +215,8 @@ def test_recording_changes_nothing_and_link_motions_match_kinematics(gecko: Body
     recorded = run_episode(gecko, Wave(6, amplitude=0.8), settings, recorder=recorder)
     assert same(recorded, run_episode(gecko, Wave(6, amplitude=0.8), settings))
     assert recorder.link_motions.shape == (61, len(gecko.links), 7)
-    rebuilt = link_motions(gecko, recorded.base_positions_m, recorded.base_orientations_xyzw,
-                           recorded.joint_angles_rad)
+    rebuilt = trajectory_link_motions(gecko, recorded.base_positions_m,
+                                      recorded.base_orientations_xyzw, recorded.joint_angles_rad)
     assert np.abs(rebuilt[..., :3] - recorder.link_motions[..., :3]).max() < 1e-5
     dots = np.abs(np.sum(rebuilt[..., 3:] * recorder.link_motions[..., 3:], axis=-1))
     assert dots.min() > 1 - 1e-6
@@ -248,7 +248,7 @@ def test_settling_uses_the_episode_position_gain(gecko: BodyPlan) -> None:
     sags = []
     for gain in (0.1, 0.5):
         with Simulation(gecko, EpisodeSettings(position_gain=gain)) as simulation:
-            sags.append(np.abs(simulation._joint_state()[0]).max())
+            sags.append(np.abs(simulation.drive.read_joints()[1]).max())
     assert sags[1] < sags[0] / 3
 
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from bodies.rotations import tilt_angles
 from ecosystem.sim.fitness import trajectory_fitness
-from ecosystem.sim.walk_fitness import WalkSettings, tilt_angles, walk_fitness, walk_terms
+from ecosystem.sim.walk_fitness import WalkSettings, walk_fitness, walk_terms
 
 SETTINGS = WalkSettings()
 
@@ -61,8 +62,8 @@ def test_trajectory_fitness_reports_walk_terms_beside_the_speed_terms() -> None:
     positions = np.array([[0.0, 0.0, 0.3], [0.5, 0.1, 0.3]])
     tilts = np.zeros((10, 3))
     fitness, terms = trajectory_fitness("walk", positions, 10.0, "ok", tilts_rad=tilts,
-                              heights_m=np.full(10, 0.3))
+                                        heights_m=np.full(10, 0.3))
     assert {"speed_cm_s", "sigma_fb_rad2", "sigma_lr_rad2", "stability", "fallen"} <= set(terms)
     assert fitness == pytest.approx(0.8 * 5.0 / 30.0)
     assert trajectory_fitness("walk", positions, 10.0, "flung", tilts_rad=tilts,
-                    heights_m=np.full(10, 0.3))[0] == 0.0
+                              heights_m=np.full(10, 0.3))[0] == 0.0
