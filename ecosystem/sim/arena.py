@@ -2,12 +2,11 @@
 
 Timing is the episode's (:class:`~ecosystem.sim.episode.EpisodeSettings`): physics steps every
 ``timestep_s``, every robot's controller runs every ``steps_per_control`` steps, and the validity
-checks of :mod:`ecosystem.sim.fitness` run per robot (joints every control step, the base at
+rules (:mod:`ecosystem.sim.validity`) run per robot (joints every control step, the base at
 :data:`~ecosystem.sim.episode.CHECK_HZ`). One :meth:`ArenaWorld.step` is one control step of the
-whole arena; the cost per robot is the lone episode's (one ``getJointStates`` and one
-``setJointMotorControlArray`` call per control step, the base pose at check ticks) plus the
-contacts between robots, which Bullet finds with its broad phase (near-linear in the number of
-robots).
+whole arena: every robot's step is a lone episode's (:class:`~ecosystem.sim.drive.RobotDrive`),
+so its cost per robot is the same, plus the contacts between robots, which Bullet finds with its
+broad phase (near-linear in the number of robots).
 
 A robot is placed at a planar position and heading, rests with its servos at zero for the
 episode's ``settle_s`` (a newborn falls into its pose as in a lone episode) and then runs its

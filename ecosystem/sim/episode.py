@@ -3,9 +3,10 @@
 Timing. Physics steps every ``timestep_s`` (1/240 s); the controller runs every
 ``steps_per_control`` steps (``control_period_s = timestep_s * steps_per_control``, 60 Hz by
 default). Before an episode the body *settles* for ``settle_s`` with all servos holding zero; the
-fitness counts from the end of settling. At every control step the loop reads the joint angles
-and velocities (one ``getJointStates`` call, passive joints included), checks them, asks the
-controller for targets and sends them in one ``setJointMotorControlArray`` call; the base pose
+fitness counts from the end of settling. At every control step the robot's
+:class:`~ecosystem.sim.drive.RobotDrive` (the arena's too) reads the joint angles and velocities
+(one ``getJointStates`` call, passive joints included), checks them, asks the controller for
+targets and sends them in one ``setJointMotorControlArray`` call; the base pose
 is read only when it is checked or sampled, or at every control step for a fitness that needs
 the base's tilt (``"walk"``: its tilt series does not depend on ``sample_hz``, so recording an
 episode leaves its fitness unchanged).
@@ -19,7 +20,7 @@ run.
 
 Validity. At every control step the joints, active and passive, are checked (NaN, the fastest
 joint speed), and at :data:`CHECK_HZ` and at the final state the base (its travel since the last
-check as a speed, and its height; see :mod:`ecosystem.sim.fitness`), independently of
+check, and its height; see :mod:`ecosystem.sim.validity`), independently of
 ``sample_hz``. An invalid episode ends there with a reason and fitness 0; its arrays hold the
 valid samples before the failure.
 
