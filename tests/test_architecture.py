@@ -1,6 +1,11 @@
 """The house rules of DESIGN.md, checked on the source: who may import whom (packages, and the
 layers inside ``ecosystem``), no import circle between modules, and where pybullet and rerun may
-appear."""
+appear.
+
+An import is an ``import`` statement at any depth, or a module named by a string that the module
+hands to ``importlib.import_module``, ``__import__`` or a fork server's
+``set_forkserver_preload`` (a literal, or a name bound to one by an assignment, a loop or a call
+of the module's own function)."""
 
 from __future__ import annotations
 
@@ -27,13 +32,17 @@ LAYERS = ("sim", "experiment", "life", "runs", "studies", "cli")
 """The layers inside ``ecosystem``, bottom first: a layer imports only itself and layers below."""
 
 
-def source_files(package: str) -> list[Path]:
-    return sorted((ROOT / package).rglob("*.py"))
+STRING_IMPORTS = frozenset({"import_module", "__import__", "set_forkserver_preload"})
+"""Calls whose string arguments name modules to import."""
 
 
-def module_name(path: Path) -> str:
+def source_files(package: str, root: Path = ROOT) -> list[Path]:
+    return sorted((root / package).rglob("*.py"))
+
+
+def module_name(path: Path, root: Path = ROOT) -> str:
     """``a/b/c.py`` -> ``a.b.c``; ``a/b/__init__.py`` -> ``a.b``."""
-    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    parts = list(path.relative_to(root).with_suffix("").parts)
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
@@ -46,21 +55,81 @@ def _import_nodes(tree: ast.AST) -> Iterator[ast.Import | ast.ImportFrom]:
             yield node
 
 
-def imported_names(path: Path) -> set[str]:
+def imported_names(path: Path, root: Path = ROOT) -> set[str]:
     """Dotted names that the module at ``path`` imports (see :func:`names_in_source`)."""
-    return names_in_source(path.read_text(encoding="utf-8"), module_name(path),
+    return names_in_source(path.read_text(encoding="utf-8"), module_name(path, root),
                            is_package=path.name == "__init__.py")
+
+
+def _called_name(call: ast.Call) -> str | None:
+    function = call.func
+    if isinstance(function, ast.Attribute):
+        return function.attr
+    return function.id if isinstance(function, ast.Name) else None
+
+
+def _bindings(tree: ast.AST) -> dict[str, list[ast.expr]]:
+    """Name -> the expressions bound to it: assigned, iterated by a ``for`` loop, or passed to
+    the parameter of that name in a call of a function the module defines."""
+    functions = {node.name: node for node in ast.walk(tree)
+                 if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)}
+    bound: dict[str, list[ast.expr]] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign | ast.AnnAssign) and node.value is not None:
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            for target in targets:
+                if isinstance(target, ast.Name):
+                    bound.setdefault(target.id, []).append(node.value)
+        elif isinstance(node, ast.For | ast.comprehension) and isinstance(node.target, ast.Name):
+            bound.setdefault(node.target.id, []).append(node.iter)
+        elif isinstance(node, ast.Call) and (called := _called_name(node)) in functions:
+            parameters = [a.arg for a in functions[called].args.args]
+            for parameter, argument in zip(parameters, node.args, strict=False):
+                bound.setdefault(parameter, []).append(argument)
+            for keyword in node.keywords:
+                if keyword.arg is not None:
+                    bound.setdefault(keyword.arg, []).append(keyword.value)
+    return bound
+
+
+def _strings(node: ast.expr, bound: dict[str, list[ast.expr]], seen: set[str]) -> set[str]:
+    """The string literals ``node`` is made of, following names through ``bound`` (an f-string
+    is not followed: its name is made at run time)."""
+    if isinstance(node, ast.Constant):
+        return {node.value} if isinstance(node.value, str) else set()
+    if isinstance(node, ast.Name):
+        if node.id in seen:
+            return set()
+        seen.add(node.id)
+        return set().union(*(_strings(value, bound, seen) for value in bound.get(node.id, [])))
+    if isinstance(node, ast.JoinedStr):
+        return set()
+    return set().union(*(_strings(child, bound, seen) for child in ast.iter_child_nodes(node)
+                         if isinstance(child, ast.expr)))
+
+
+def string_imports(tree: ast.AST) -> set[str]:
+    """Module names given as strings to the :data:`STRING_IMPORTS` calls of ``tree``."""
+    bound = _bindings(tree)
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and _called_name(node) in STRING_IMPORTS:
+            for argument in node.args:
+                names |= _strings(argument, bound, set())
+    return names
 
 
 def names_in_source(source: str, module: str, *, is_package: bool = False) -> set[str]:
     """Dotted names that ``source`` (module ``module``) imports, relative imports resolved.
 
-    ``from a import b`` gives both ``a`` and ``a.b`` (``b`` may be a module or a name in ``a``).
+    ``from a import b`` gives both ``a`` and ``a.b`` (``b`` may be a module or a name in ``a``);
+    module names given as strings to an import call are imports too (:func:`string_imports`).
     """
     own = module.split(".")
     package = own if is_package else own[:-1]
-    names: set[str] = set()
-    for node in _import_nodes(ast.parse(source)):
+    tree = ast.parse(source)
+    names = string_imports(tree)
+    for node in _import_nodes(tree):
         if isinstance(node, ast.Import):
             names.update(alias.name for alias in node.names)
             continue
@@ -72,8 +141,9 @@ def names_in_source(source: str, module: str, *, is_package: bool = False) -> se
     return names
 
 
-def project_modules() -> dict[str, Path]:
-    return {module_name(path): path for package in PACKAGES for path in source_files(package)}
+def project_modules(root: Path = ROOT, packages: tuple[str, ...] = PACKAGES) -> dict[str, Path]:
+    return {module_name(path, root): path
+            for package in packages for path in source_files(package, root)}
 
 
 def resolve(name: str, modules: dict[str, Path] | set[str]) -> str | None:
@@ -86,13 +156,13 @@ def resolve(name: str, modules: dict[str, Path] | set[str]) -> str | None:
     return None
 
 
-def import_graph() -> nx.DiGraph:
-    """Module -> module it imports, over the five packages."""
-    modules = project_modules()
+def import_graph(root: Path = ROOT, packages: tuple[str, ...] = PACKAGES) -> nx.DiGraph:
+    """Module -> module it imports, over the ``packages`` below ``root`` (the five packages)."""
+    modules = project_modules(root, packages)
     graph = nx.DiGraph()
     graph.add_nodes_from(modules)
     for name, path in modules.items():
-        for imported in imported_names(path):
+        for imported in imported_names(path, root):
             target = resolve(imported, modules)
             if target is not None and target != name:
                 graph.add_edge(name, target)
@@ -190,6 +260,50 @@ def test_cycle_finder_names_a_circle_and_passes_a_tree() -> None:
     assert describe(cycle).count(" -> ") == 3
     graph.remove_edge("a.z", "a.x")
     assert find_cycles(graph) == []
+
+
+def _write_tree(root: Path, files: dict[str, str]) -> None:
+    for name, text in files.items():
+        path = root / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+
+
+def test_a_circle_closed_by_import_module_or_a_fork_server_preload_is_found(
+    tmp_path: Path,
+) -> None:
+    _write_tree(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/start.py": "from pkg.preloaded import READY\n",
+        "pkg/preloaded.py": (
+            "import importlib\n"
+            "READY = True\n"
+            "def _load(names):\n"
+            "    for name in names:\n"
+            "        importlib.import_module(name)\n"
+            "_load(('pkg.start',))\n"
+        ),
+        "pkg/server.py": (
+            "import multiprocessing\n"
+            "PRELOAD = ('pkg.client',)\n"
+            "def start():\n"
+            "    multiprocessing.get_context('forkserver').set_forkserver_preload(list(PRELOAD))\n"
+        ),
+        "pkg/client.py": "def run():\n    import pkg.server\n",
+        "pkg/dynamic.py": "import importlib\nimportlib.import_module(f'pkg.{1}')\n",
+    })
+    cycles = find_cycles(import_graph(tmp_path, ("pkg",)))
+    assert sorted(map(sorted, cycles)) == [["pkg.client", "pkg.server"],
+                                           ["pkg.preloaded", "pkg.start"]]
+
+
+def test_a_module_that_names_its_own_preload_is_no_circle(tmp_path: Path) -> None:
+    _write_tree(tmp_path, {
+        "pkg/__init__.py": "",
+        "pkg/workers.py": "import multiprocessing\n"
+                          "multiprocessing.set_forkserver_preload(['pkg.workers'])\n",
+    })
+    assert find_cycles(import_graph(tmp_path, ("pkg",))) == []
 
 
 def test_layer_check_flags_an_upward_import() -> None:

@@ -8,7 +8,7 @@ outside its learning run beyond the simulator's imports (``benchmarks/bench_star
 are called.
 
 :func:`keep_cma_import_lean` is a setting of a process, made where a process starts: ``tol``'s own
-(:func:`ecosystem.cli.main.main`) and its worker processes (:mod:`ecosystem.runs.worker_imports`,
+(:func:`ecosystem.cli.main.main`) and its worker processes (:mod:`ecosystem.runs.worker_start`,
 the Dask worker plugin :mod:`ecosystem.runs.dask_worker_setup`). From then on the process's
 first ``import cma``, wherever it happens (:mod:`learners.cmaes` imports it when the first CMA-ES
 is made), runs with each of :data:`CMA_UNUSED_MODULES` that is not loaded yet marked absent, and

@@ -14,9 +14,18 @@ What every worker process of a run gets, whatever starts it (the local pool of
   the simulator, the life of an individual) loaded before its first task, so no task pays for
   them; the pool keeps its processes for the whole run. ``tol`` starts the pool's fork server as
   soon as its arguments are parsed (:func:`start_fork_server_early`), and the server imports
-  them once (:data:`FORKSERVER_PRELOAD`) beside the command's own start-up: the workers forked
-  from it later have them loaded. Elsewhere (a pool made by a script or a notebook, whose fork
-  server is left as the caller has it) :func:`initialize_worker` imports them.
+  them once (:func:`import_worker_modules`) beside the command's own start-up: the workers
+  forked from it later have them loaded. Elsewhere (a pool made by a script or a notebook, whose
+  fork server is left as the caller has it) :func:`initialize_worker` imports them.
+* **Imported with one BLAS thread, out of the collector's way.** While
+  :func:`import_worker_modules` imports, the :data:`BLAS_THREAD_VARIABLES` are 1, so numpy's and
+  scipy's BLAS load with one thread (the variables are restored after), and Ctrl-C is ignored:
+  the interrupt is the command's to handle, and a fork server that dies of it mid-import would
+  print a traceback. After the imports every object alive is frozen out of the cyclic garbage
+  collector (``gc.freeze``): the workers forked from the server inherit the modules without
+  their collector ever traversing them (nor writing to their shared pages), and the server's own
+  exit, which the command's output waits for (the server holds its stdout and stderr), skips
+  the final collections of those objects (``benchmarks/bench_startup.py`` measures it).
 * **Memory kept for the next world.** :func:`initialize_worker` sets the worker's allocator to
   keep what PyBullet frees (:mod:`ecosystem.sim.allocator`).
 * **No re-run of the user's script.** The ``spawn`` and ``forkserver`` start methods import the
@@ -30,9 +39,12 @@ What every worker process of a run gets, whatever starts it (the local pool of
 
 from __future__ import annotations
 
+import functools
+import gc
 import importlib
 import multiprocessing
 import os
+import signal
 import sys
 import threading
 import types
@@ -40,6 +52,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from threadpoolctl import threadpool_limits
+
+from ecosystem.runs.lean_cma import keep_cma_import_lean
 
 BLAS_THREAD_VARIABLES: tuple[str, ...] = (
     "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS",
@@ -52,11 +66,59 @@ WORKER_MODULES: tuple[str, ...] = (
 )
 """What a worker needs for any task, besides PyBullet (imported without its banner)."""
 
-FORKSERVER_PRELOAD: tuple[str, ...] = ("ecosystem.runs.worker_imports",)
-"""What ``tol``'s fork server imports once, for all the workers it forks."""
+FORKSERVER_PRELOAD: tuple[str, ...] = ("ecosystem.runs.worker_start",)
+"""What ``tol``'s fork server imports once, for all the workers it forks: this module, which
+then runs :func:`import_worker_modules` (the server's environment has
+:data:`FORK_SERVER_VARIABLE`)."""
+
+FORK_SERVER_VARIABLE = "TOL_WORKER_FORK_SERVER"
+"""Set (to ``1``) in the environment of the fork server that :func:`start_fork_server_early`
+starts, and only there: importing this module there imports the workers' modules."""
 
 _HIDING = threading.Lock()
 """Serializes :func:`main_script_hidden` between the threads of one process."""
+
+
+@functools.cache
+def import_worker_modules() -> None:
+    """Import :data:`WORKER_MODULES` and PyBullet with one BLAS thread and Ctrl-C ignored (and
+    ``cma`` kept lean when it is imported: :mod:`ecosystem.runs.lean_cma`), then
+    freeze every object alive out of the cyclic collector (module doc); once per process (a
+    worker forked from a server that did it has nothing left to do)."""
+    keep_cma_import_lean()
+    with _interrupts_ignored(), _one_blas_thread_environment():
+        for module in WORKER_MODULES:
+            importlib.import_module(module)
+        from ecosystem.sim.pybullet_quiet import import_pybullet
+
+        import_pybullet()
+    gc.freeze()
+
+
+@contextmanager
+def _one_blas_thread_environment() -> Iterator[None]:
+    saved = {name: os.environ.get(name) for name in BLAS_THREAD_VARIABLES}
+    os.environ.update(dict.fromkeys(BLAS_THREAD_VARIABLES, "1"))
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+@contextmanager
+def _interrupts_ignored() -> Iterator[None]:
+    if threading.current_thread() is not threading.main_thread():
+        yield  # only the main thread may set signal handlers
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def initialize_worker() -> None:
@@ -64,7 +126,7 @@ def initialize_worker() -> None:
     import in a worker forked from ``tol``'s fork server), one BLAS thread, freed memory kept."""
     from ecosystem.sim.allocator import keep_freed_memory
 
-    importlib.import_module("ecosystem.runs.worker_imports")
+    import_worker_modules()
     threadpool_limits(limits=1)  # whatever loaded before the variables were set
     keep_freed_memory()
 
@@ -89,7 +151,11 @@ def start_fork_server_early() -> bool:
     from multiprocessing import forkserver
 
     multiprocessing.get_context("forkserver").set_forkserver_preload(list(FORKSERVER_PRELOAD))
-    forkserver.ensure_running()
+    os.environ[FORK_SERVER_VARIABLE] = "1"
+    try:
+        forkserver.ensure_running()
+    finally:
+        del os.environ[FORK_SERVER_VARIABLE]
     return True
 
 
@@ -119,10 +185,15 @@ def main_script_hidden() -> Iterator[None]:
             sys.modules["__main__"] = main
 
 
+if os.environ.pop(FORK_SERVER_VARIABLE, None) == "1":  # this process is tol's fork server
+    import_worker_modules()
+
 __all__ = [
     "BLAS_THREAD_VARIABLES",
     "FORKSERVER_PRELOAD",
+    "FORK_SERVER_VARIABLE",
     "WORKER_MODULES",
+    "import_worker_modules",
     "initialize_worker",
     "main_script_hidden",
     "single_blas_thread",

@@ -179,7 +179,8 @@ def test_a_library_pool_leaves_the_callers_fork_server_as_it_is() -> None:
 
 WORKER_IMPORTS_SCRIPT = """
 import gc, os, sys
-import ecosystem.runs.worker_imports
+from ecosystem.runs.worker_start import import_worker_modules
+import_worker_modules()
 from threadpoolctl import threadpool_info
 print(os.environ.get("OPENBLAS_NUM_THREADS"),
       sorted({i["num_threads"] for i in threadpool_info() if i.get("user_api") == "blas"}),
