@@ -53,7 +53,7 @@ def requested_config(args: argparse.Namespace) -> ArenaConfig:
         with_arena_overrides,
     )
     from ecosystem.experiment.arena_store import ArenaStore
-    from ecosystem.experiment.config import parse_assignment
+    from ecosystem.experiment.typed_toml import parse_assignment
 
     if args.resume:
         if args.run is None:

@@ -119,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
 
 def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """The config keys the command line sets."""
-    from ecosystem.experiment.config import parse_assignment
+    from ecosystem.experiment.typed_toml import parse_assignment
 
     overrides: dict[str, Any] = dict(parse_assignment(text) for text in args.set)
     if args.inheritance is not None:

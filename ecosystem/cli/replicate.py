@@ -113,13 +113,8 @@ def base_config(path: Path, assignments: list[str]) -> tuple[Any, str]:
         parse_arena_config,
         with_arena_overrides,
     )
-    from ecosystem.experiment.config import (
-        config_to_toml,
-        parse_assignment,
-        parse_config,
-        read_config_text,
-        with_overrides,
-    )
+    from ecosystem.experiment.config import config_to_toml, parse_config, with_overrides
+    from ecosystem.experiment.typed_toml import parse_assignment, read_config_text
     from ecosystem.runs.sweep_plan import config_kind
 
     text = read_config_text(path)

@@ -25,32 +25,27 @@ Errors name the file and the key, like the evolution experiment's.
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
 from ecosystem.experiment.config import (
     BodyConfig,
     BrainConfig,
-    ConfigError,
     EvolveConfig,
     ExperimentConfig,
     InfancyConfig,
     PopulationConfig,
-    _plain,
-    _require,
-    _require_probability,
     check_components,
-    overridden,
-    parse_toml,
-    read_config_text,
-    sections_from_tables,
-    tables_to_toml,
+)
+from ecosystem.experiment.typed_toml import (
+    ConfigError,
+    TomlConfig,
+    require,
+    require_probability,
 )
 
-Scheme = Literal["central", "autonomous"]
+ArenaScheme = Literal["central", "autonomous"]
+"""How an arena breeds: central selection inserts children, or robots mate where they meet."""
 Clinic = Literal["fixed", "parents"]
 
 
@@ -74,7 +69,7 @@ class ArenaSection:
       reseeded robot) has, with a random brain; empty: random bodies of ``body.family``.
     """
 
-    scheme: Scheme = "central"
+    scheme: ArenaScheme = "central"
     size_m: float = 8.0
     initial_population: int = 12
     max_population: int = 50
@@ -149,75 +144,49 @@ class ArenaConfig:
         )
 
 
-ARENA_SECTIONS: dict[str, type] = {
-    "experiment": ExperimentConfig,
-    "arena": ArenaSection,
-    "central": CentralSection,
-    "autonomous": AutonomousSection,
-    "body": BodyConfig,
-    "brain": BrainConfig,
-    "infancy": InfancyConfig,
-    "recording": ArenaRecordingSection,
-}
 RUNTIME_SECTIONS = frozenset({"recording"})
 """Sections that do not change results: they may differ when a run is resumed."""
-
-
-def load_arena_config(path: str | Path) -> ArenaConfig:
-    """Read and validate an arena TOML file."""
-    return parse_arena_config(read_config_text(path), source=str(path))
-
-
-def parse_arena_config(text: str, source: str = "<string>") -> ArenaConfig:
-    return arena_config_from_dict(parse_toml(text, source), source)
-
-
-def arena_config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> ArenaConfig:
-    """Build and validate an arena config from nested tables (as TOML gives them)."""
-    config = ArenaConfig(**sections_from_tables(data, ARENA_SECTIONS, source))
-    validate_arena(config, source)
-    return config
 
 
 def validate_arena(config: ArenaConfig, source: str = "<config>") -> None:
     """Range checks; each error names its key. Body, brain and learner names are checked as in
     an evolution experiment."""
     a = config.arena
-    _require(a.size_m >= 1.0, source, "arena.size_m", "must be at least 1 m", a.size_m)
-    _require(a.size_m <= 1000.0, source, "arena.size_m", "must be at most 1000 m", a.size_m)
-    _require(a.initial_population >= 2, source, "arena.initial_population", "must be at least 2",
-             a.initial_population)
-    _require(a.max_population >= a.initial_population, source, "arena.max_population",
-             f"must be >= arena.initial_population ({a.initial_population})", a.max_population)
-    _require(a.max_population <= 500, source, "arena.max_population", "must be at most 500",
-             a.max_population)
-    _require(0.1 <= a.window_s <= 600.0, source, "arena.window_s", "must be in [0.1, 600] s",
-             a.window_s)
-    _require(0.0 <= a.settle_s <= 60.0, source, "arena.settle_s", "must be in [0, 60] s",
-             a.settle_s)
-    _require(1e-4 <= a.timestep_s <= 0.02, source, "arena.timestep_s",
-             "must be in [0.0001, 0.02] s", a.timestep_s)
-    _require(1 <= a.steps_per_control <= 100, source, "arena.steps_per_control",
-             "must be in [1, 100]", a.steps_per_control)
-    _require(a.tipped_s >= 0.0, source, "arena.tipped_s", "must be >= 0", a.tipped_s)
-    _require(0.0 <= a.spawn_clearance_m < 0.5 * a.size_m, source, "arena.spawn_clearance_m",
-             "must be >= 0 and below half the arena size", a.spawn_clearance_m)
-    _require(a.checkpoint_interval_s >= a.window_s, source, "arena.checkpoint_interval_s",
-             f"must be >= arena.window_s ({a.window_s})", a.checkpoint_interval_s)
+    require(a.size_m >= 1.0, source, "arena.size_m", "must be at least 1 m", a.size_m)
+    require(a.size_m <= 1000.0, source, "arena.size_m", "must be at most 1000 m", a.size_m)
+    require(a.initial_population >= 2, source, "arena.initial_population", "must be at least 2",
+            a.initial_population)
+    require(a.max_population >= a.initial_population, source, "arena.max_population",
+            f"must be >= arena.initial_population ({a.initial_population})", a.max_population)
+    require(a.max_population <= 500, source, "arena.max_population", "must be at most 500",
+            a.max_population)
+    require(0.1 <= a.window_s <= 600.0, source, "arena.window_s", "must be in [0.1, 600] s",
+            a.window_s)
+    require(0.0 <= a.settle_s <= 60.0, source, "arena.settle_s", "must be in [0, 60] s",
+            a.settle_s)
+    require(1e-4 <= a.timestep_s <= 0.02, source, "arena.timestep_s",
+            "must be in [0.0001, 0.02] s", a.timestep_s)
+    require(1 <= a.steps_per_control <= 100, source, "arena.steps_per_control",
+            "must be in [1, 100]", a.steps_per_control)
+    require(a.tipped_s >= 0.0, source, "arena.tipped_s", "must be >= 0", a.tipped_s)
+    require(0.0 <= a.spawn_clearance_m < 0.5 * a.size_m, source, "arena.spawn_clearance_m",
+            "must be >= 0 and below half the arena size", a.spawn_clearance_m)
+    require(a.checkpoint_interval_s >= a.window_s, source, "arena.checkpoint_interval_s",
+            f"must be >= arena.window_s ({a.window_s})", a.checkpoint_interval_s)
     if a.founder_body:
         _check_founder_body(config, source)
     _validate_central(config, source)
     _validate_autonomous(config, source)
     i = config.infancy
-    _require(1 <= i.evaluations <= 100_000, source, "infancy.evaluations",
-             "must be in [1, 100000] windows", i.evaluations)
+    require(1 <= i.evaluations <= 100_000, source, "infancy.evaluations",
+            "must be in [1, 100000] windows", i.evaluations)
     r = config.recording
-    _require(r.sample_hz > 0 and abs(10.0 / r.sample_hz - round(10.0 / r.sample_hz)) < 1e-9,
-             source, "recording.sample_hz", "must divide the check rate of 10 Hz", r.sample_hz)
+    require(r.sample_hz > 0 and abs(10.0 / r.sample_hz - round(10.0 / r.sample_hz)) < 1e-9,
+            source, "recording.sample_hz", "must divide the check rate of 10 Hz", r.sample_hz)
     breeding = config.breeding_config()
-    _require_probability(config.body.crossover_probability, source, "body.crossover_probability")
-    _require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
-             config.experiment.seed)
+    require_probability(config.body.crossover_probability, source, "body.crossover_probability")
+    require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
+            config.experiment.seed)
     check_components(breeding, source)
 
 
@@ -229,78 +198,69 @@ def _check_founder_body(config: ArenaConfig, source: str) -> None:
         genome = reference_genome(config.arena.founder_body)
     except TolError as error:
         raise ConfigError(f"{source}: key 'arena.founder_body': {error}") from None
-    _require(genome.family == config.body.family, source, "arena.founder_body",
-             f"must be of body.family {config.body.family!r}", config.arena.founder_body)
-    _require(config.body.encoding == "tree", source, "arena.founder_body",
-             "is a module tree: it needs body.encoding = \"tree\"", config.arena.founder_body)
+    require(genome.family == config.body.family, source, "arena.founder_body",
+            f"must be of body.family {config.body.family!r}", config.arena.founder_body)
+    require(config.body.encoding == "tree", source, "arena.founder_body",
+            "is a module tree: it needs body.encoding = \"tree\"", config.arena.founder_body)
 
 
 def _validate_central(config: ArenaConfig, source: str) -> None:
     c, half = config.central, 0.5 * config.arena.size_m
-    _require(c.insertion_interval_s > 0.0, source, "central.insertion_interval_s",
-             "must be positive", c.insertion_interval_s)
-    _require(c.tournament_size >= 1, source, "central.tournament_size", "must be at least 1",
-             c.tournament_size)
-    _require(0.0 < c.placement_radius_m < half, source, "central.placement_radius_m",
-             f"must be positive and inside the arena (half size {half} m)", c.placement_radius_m)
-    _require(1 <= c.births <= 1_000_000, source, "central.births", "must be in [1, 1000000]",
-             c.births)
+    require(c.insertion_interval_s > 0.0, source, "central.insertion_interval_s",
+            "must be positive", c.insertion_interval_s)
+    require(c.tournament_size >= 1, source, "central.tournament_size", "must be at least 1",
+            c.tournament_size)
+    require(0.0 < c.placement_radius_m < half, source, "central.placement_radius_m",
+            f"must be positive and inside the arena (half size {half} m)", c.placement_radius_m)
+    require(1 <= c.births <= 1_000_000, source, "central.births", "must be in [1, 1000000]",
+            c.births)
 
 
 def _validate_autonomous(config: ArenaConfig, source: str) -> None:
     u, half = config.autonomous, 0.5 * config.arena.size_m
-    _require(u.mating_distance_m > 0.0, source, "autonomous.mating_distance_m",
-             "must be positive", u.mating_distance_m)
-    _require(u.cooldown_s >= 0.0, source, "autonomous.cooldown_s", "must be >= 0", u.cooldown_s)
-    _require(abs(u.clinic_x_m) < half and abs(u.clinic_y_m) < half, source,
-             "autonomous.clinic_x_m", "and clinic_y_m must lie inside the arena",
-             (u.clinic_x_m, u.clinic_y_m))
-    _require(0.0 < u.clinic_radius_m < half, source, "autonomous.clinic_radius_m",
-             f"must be positive and below the half size ({half} m)", u.clinic_radius_m)
-    _require(u.max_age_s > 0.0, source, "autonomous.max_age_s", "must be positive", u.max_age_s)
-    _require(u.min_population >= 0, source, "autonomous.min_population", "must be >= 0",
-             u.min_population)
+    require(u.mating_distance_m > 0.0, source, "autonomous.mating_distance_m",
+            "must be positive", u.mating_distance_m)
+    require(u.cooldown_s >= 0.0, source, "autonomous.cooldown_s", "must be >= 0", u.cooldown_s)
+    require(abs(u.clinic_x_m) < half and abs(u.clinic_y_m) < half, source,
+            "autonomous.clinic_x_m", "and clinic_y_m must lie inside the arena",
+            (u.clinic_x_m, u.clinic_y_m))
+    require(0.0 < u.clinic_radius_m < half, source, "autonomous.clinic_radius_m",
+            f"must be positive and below the half size ({half} m)", u.clinic_radius_m)
+    require(u.max_age_s > 0.0, source, "autonomous.max_age_s", "must be positive", u.max_age_s)
+    require(u.min_population >= 0, source, "autonomous.min_population", "must be >= 0",
+            u.min_population)
     if config.arena.scheme == "autonomous":
         initial = config.arena.initial_population
-        _require(u.min_population <= initial, source, "autonomous.min_population",
-                 f"must be <= arena.initial_population ({initial})", u.min_population)
-    _require(0.0 < u.duration_s <= 1e7, source, "autonomous.duration_s",
-             "must be in (0, 1e7] s", u.duration_s)
+        require(u.min_population <= initial, source, "autonomous.min_population",
+                f"must be <= arena.initial_population ({initial})", u.min_population)
+    require(0.0 < u.duration_s <= 1e7, source, "autonomous.duration_s",
+            "must be in (0, 1e7] s", u.duration_s)
 
 
-def with_arena_overrides(
-    config: ArenaConfig, overrides: Mapping[str, Any], source: str = "command line"
-) -> ArenaConfig:
-    """A copy of ``config`` with dotted keys (``"central.births"``) replaced, then validated."""
-    data = overridden(arena_config_to_dict(config), overrides, source)
-    return arena_config_from_dict(data, source)
+ARENA_TOML: TomlConfig[ArenaConfig] = TomlConfig.of(
+    ArenaConfig, validate_arena, runtime_sections=RUNTIME_SECTIONS
+)
+"""The arena file format (:mod:`ecosystem.experiment.typed_toml`)."""
 
-
-def arena_config_to_dict(config: ArenaConfig) -> dict[str, dict[str, Any]]:
-    """Nested plain dicts (TOML-able), sections in declaration order."""
-    return {
-        f.name: {k: _plain(v) for k, v in dataclasses.asdict(getattr(config, f.name)).items()}
-        for f in dataclasses.fields(config)
-    }
-
-
-def arena_identity(config: ArenaConfig) -> dict[str, dict[str, Any]]:
-    """The sections that determine the results (all but :data:`RUNTIME_SECTIONS`)."""
-    return {k: v for k, v in arena_config_to_dict(config).items() if k not in RUNTIME_SECTIONS}
-
-
-def arena_config_to_toml(config: ArenaConfig) -> str:
-    """TOML text that :func:`parse_arena_config` reads back to an equal config."""
-    return tables_to_toml(arena_config_to_dict(config))
+load_arena_config = ARENA_TOML.load
+parse_arena_config = ARENA_TOML.parse
+arena_config_from_dict = ARENA_TOML.from_tables
+arena_config_to_dict = ARENA_TOML.to_tables
+arena_config_to_toml = ARENA_TOML.to_toml
+with_arena_overrides = ARENA_TOML.with_overrides
+arena_identity = ARENA_TOML.identity
 
 
 __all__ = [
-    "ARENA_SECTIONS",
+    "ARENA_TOML",
+    "RUNTIME_SECTIONS",
     "ArenaConfig",
     "ArenaRecordingSection",
+    "ArenaScheme",
     "ArenaSection",
     "AutonomousSection",
     "CentralSection",
+    "Clinic",
     "arena_config_from_dict",
     "arena_config_to_dict",
     "arena_config_to_toml",

@@ -2,8 +2,10 @@
 
 An experiment file has one table per section below; every key is optional (the built-in default
 is used) and the built-in defaults are exactly ``experiments/default.toml``. An unknown section
-or key, a value of the wrong type or out of range is a :class:`ConfigError` naming the file and
-the key (``population.mu``). CLI options override keys (:func:`with_overrides`).
+or key, a value of the wrong type or out of range is a
+:class:`~ecosystem.experiment.typed_toml.ConfigError` naming the file and the key
+(``population.mu``). CLI options override keys (:func:`with_overrides`). The file format is
+:data:`EVOLVE_TOML` (:mod:`ecosystem.experiment.typed_toml`).
 
 Sections:
 
@@ -23,28 +25,26 @@ Sections:
 
 from __future__ import annotations
 
-import dataclasses
-import json
-import math
-import tomllib
-import typing
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Literal, get_args, get_origin
+from typing import Any, Literal
 
 from ecosystem.experiment.inheritance_modes import INHERITANCE_MODES, Inheritance
+from ecosystem.experiment.typed_toml import (
+    ConfigError,
+    TomlConfig,
+    TomlSection,
+    require,
+    require_between,
+    require_probability,
+)
 from ecosystem.sim.episode import EpisodeSettings
 from genome.errors import TolError
 
-Scheme = Literal["plus", "comma", "steady-state"]
+PopulationScheme = Literal["plus", "comma", "steady-state"]
+"""How a population turns over: mu+lambda, (mu,lambda), or one birth at a time."""
 Death = Literal["worst", "oldest"]
 
 OptionValue = bool | int | float | str | list[Any]
-
-
-class ConfigError(TolError):
-    """A bad experiment file or override; the message names the file and the key."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -71,7 +71,7 @@ class PopulationConfig:
     sec. 2.5); see :attr:`tournament`.
     """
 
-    scheme: Scheme = "plus"
+    scheme: PopulationScheme = "plus"
     mu: int = 6
     offspring: int = 6
     generations: int = 5
@@ -197,136 +197,8 @@ class EvolveConfig:
     execution: ExecutionConfig = field(default_factory=ExecutionConfig)
 
 
-SECTIONS: dict[str, type] = {
-    f.name: typing.get_type_hints(EvolveConfig)[f.name] for f in dataclasses.fields(EvolveConfig)
-}
-"""Section name -> its dataclass."""
 RUNTIME_SECTIONS = frozenset({"execution", "recording"})
 """Sections that do not change results: they may differ when a run is resumed."""
-
-
-# ---------------------------------------------------------------------------- loading
-
-
-def load_config(path: str | Path) -> EvolveConfig:
-    """Read and validate an experiment TOML file."""
-    return parse_config(read_config_text(path), source=str(path))
-
-
-def read_config_text(path: str | Path) -> str:
-    """The text of a config file; ConfigError naming it if it cannot be read."""
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read ({error.strerror})") from None
-
-
-def parse_config(text: str, source: str = "<string>") -> EvolveConfig:
-    return config_from_dict(parse_toml(text, source), source)
-
-
-def parse_toml(text: str, source: str) -> dict[str, Any]:
-    """The tables of TOML ``text``; ConfigError naming ``source`` if it is malformed or nested so
-    deep that the parser would recurse out of its stack (tomllib is pure: nothing is left half
-    done)."""
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        raise ConfigError(f"{source}: malformed TOML ({error})") from None
-    except RecursionError:
-        raise ConfigError(f"{source}: TOML nested too deep to read") from None
-
-
-def config_from_dict(data: Mapping[str, Any], source: str = "<dict>") -> EvolveConfig:
-    """Build and validate a config from nested tables (as TOML gives them)."""
-    config = EvolveConfig(**sections_from_tables(data, SECTIONS, source))
-    validate(config, source)
-    return config
-
-
-def sections_from_tables(
-    data: Mapping[str, Any], sections: Mapping[str, type], source: str
-) -> dict[str, Any]:
-    """Each table of ``data`` as its section's dataclass; ConfigError naming an unknown section,
-    a table that is not one, or a bad key."""
-    built: dict[str, Any] = {}
-    for section_name, table in data.items():
-        if section_name not in sections:
-            raise ConfigError(
-                f"{source}: unknown section {section_name!r} (known: {', '.join(sections)})"
-            )
-        if not isinstance(table, dict):
-            raise ConfigError(f"{source}: {section_name!r} must be a table ([{section_name}])")
-        built[section_name] = _section_from_dict(sections[section_name], section_name, table,
-                                                 source)
-    return built
-
-
-def section_keys(name: str) -> tuple[str, ...]:
-    """The keys section ``name`` has in an experiment file."""
-    return _keys(SECTIONS[name])
-
-
-def _keys(cls: type) -> tuple[str, ...]:
-    if cls is EpisodeSettings:
-        return EPISODE_KEYS
-    return tuple(f.name for f in dataclasses.fields(cls))
-
-
-def _section_from_dict(cls: type, name: str, table: Mapping[str, Any], source: str) -> Any:
-    hints = typing.get_type_hints(cls)
-    known = _keys(cls)
-    values: dict[str, Any] = {}
-    for key, value in table.items():
-        if key not in known:
-            raise ConfigError(
-                f"{source}: unknown key '{name}.{key}' (known: {', '.join(sorted(known))})"
-            )
-        values[key] = _check_type(value, hints[key], f"{name}.{key}", source)
-    if cls is not EpisodeSettings:
-        return cls(**values)
-    try:
-        return dataclasses.replace(default_episode(), **values)
-    except TolError as error:  # the simulator's own checks of the episode settings
-        raise ConfigError(f"{source}: section '{name}': {error}") from None
-
-
-def _check_type(value: Any, hint: Any, key: str, source: str) -> Any:
-    origin = get_origin(hint)
-    if origin is Literal:
-        choices = get_args(hint)
-        if value not in choices:
-            raise ConfigError(
-                f"{source}: key '{key}' must be one of {', '.join(map(repr, choices))}, "
-                f"got {value!r}"
-            )
-        return value
-    if origin is dict:
-        if not isinstance(value, dict):
-            raise ConfigError(f"{source}: key '{key}' must be a table, got {value!r}")
-        for option, option_value in value.items():
-            if isinstance(option_value, dict):
-                raise ConfigError(f"{source}: key '{key}.{option}' must not be a table")
-        return dict(value)
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(f"{source}: key '{key}' must be true or false, got {value!r}")
-        return value
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{source}: key '{key}' must be an integer, got {value!r}")
-        return value
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConfigError(f"{source}: key '{key}' must be a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ConfigError(f"{source}: key '{key}' must be finite, got {value!r}")
-        return float(value)
-    if hint is str:
-        if not isinstance(value, str):
-            raise ConfigError(f"{source}: key '{key}' must be a string, got {value!r}")
-        return value
-    raise ConfigError(f"{source}: key '{key}' has an unsupported type {hint}")  # pragma: no cover
 
 
 MAX_POPULATION = 10_000
@@ -356,63 +228,50 @@ def validate(config: EvolveConfig, source: str = "<config>") -> None:
     """Range checks that types alone cannot express; each error names its key."""
     _validate_population(config.population, source)
     b = config.body
-    _require_between(b.max_modules, 1, MAX_MODULES, source, "body.max_modules")
-    _require_between(b.max_depth, 0, MAX_MODULES, source, "body.max_depth")
-    _require_probability(b.crossover_probability, source, "body.crossover_probability")
+    require_between(b.max_modules, 1, MAX_MODULES, source, "body.max_modules")
+    require_between(b.max_depth, 0, MAX_MODULES, source, "body.max_depth")
+    require_probability(b.crossover_probability, source, "body.crossover_probability")
     r = config.brain
-    _require_probability(r.mutation_rate, source, "brain.mutation_rate")
-    _require_probability(r.crossover_probability, source, "brain.crossover_probability")
-    _require_between(r.mutation_sigma, 0.0, 10.0, source, "brain.mutation_sigma")
+    require_probability(r.mutation_rate, source, "brain.mutation_rate")
+    require_probability(r.crossover_probability, source, "brain.crossover_probability")
+    require_between(r.mutation_sigma, 0.0, 10.0, source, "brain.mutation_sigma")
     i = config.infancy
-    _require_between(i.evaluations, 1, MAX_EVALUATIONS, source, "infancy.evaluations")
+    require_between(i.evaluations, 1, MAX_EVALUATIONS, source, "infancy.evaluations")
     _validate_episode(config.episode, source)
     x = config.execution
-    _require_between(x.workers, 1, MAX_WORKERS, source, "execution.workers")
-    _require_between(x.infancy_checkpoint_every, 0, MAX_EVALUATIONS, source,
-                     "execution.infancy_checkpoint_every")
-    _require(bool(config.experiment.name.strip()), source, "experiment.name",
-             "must not be empty", config.experiment.name)
-    _require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
-             config.experiment.seed)
+    require_between(x.workers, 1, MAX_WORKERS, source, "execution.workers")
+    require_between(x.infancy_checkpoint_every, 0, MAX_EVALUATIONS, source,
+                    "execution.infancy_checkpoint_every")
+    require(bool(config.experiment.name.strip()), source, "experiment.name",
+            "must not be empty", config.experiment.name)
+    require(config.experiment.seed >= 0, source, "experiment.seed", "must be >= 0",
+            config.experiment.seed)
 
 
 def _validate_population(p: PopulationConfig, source: str) -> None:
     """Sizes in their ranges, and a total number of births the run can hold."""
-    _require_between(p.mu, 1, MAX_POPULATION, source, "population.mu")
-    _require_between(p.offspring, 1, MAX_POPULATION, source, "population.offspring")
-    _require_between(p.generations, 0, MAX_GENERATIONS, source, "population.generations")
-    _require_between(p.births, 0, MAX_BIRTHS, source, "population.births")
-    _require(p.tournament_size >= 0, source, "population.tournament_size",
-             "must be >= 0 (0: the scheme's default)", p.tournament_size)
-    _require(p.tournament_size <= MAX_POPULATION, source, "population.tournament_size",
-             f"must be at most {MAX_POPULATION:,}", p.tournament_size)
+    require_between(p.mu, 1, MAX_POPULATION, source, "population.mu")
+    require_between(p.offspring, 1, MAX_POPULATION, source, "population.offspring")
+    require_between(p.generations, 0, MAX_GENERATIONS, source, "population.generations")
+    require_between(p.births, 0, MAX_BIRTHS, source, "population.births")
+    require(p.tournament_size >= 0, source, "population.tournament_size",
+            "must be >= 0 (0: the scheme's default)", p.tournament_size)
+    require(p.tournament_size <= MAX_POPULATION, source, "population.tournament_size",
+            f"must be at most {MAX_POPULATION:,}", p.tournament_size)
     if p.scheme == "comma":
-        _require(p.offspring >= p.mu, source, "population.offspring",
-                 f"must be >= population.mu ({p.mu}) for the comma scheme", p.offspring)
+        require(p.offspring >= p.mu, source, "population.offspring",
+                f"must be >= population.mu ({p.mu}) for the comma scheme", p.offspring)
     if p.scheme != "steady-state":
         total = p.mu + p.generations * p.offspring
-        _require(total <= MAX_BIRTHS, source, "population.generations",
-                 f"makes {total:,} births (mu + generations x offspring), more than "
-                 f"{MAX_BIRTHS:,}", p.generations)
+        require(total <= MAX_BIRTHS, source, "population.generations",
+                f"makes {total:,} births (mu + generations x offspring), more than "
+                f"{MAX_BIRTHS:,}", p.generations)
 
 
 def _validate_episode(e: EpisodeSettings, source: str) -> None:
     """The ``[episode]`` keys in :data:`EPISODE_RANGES`."""
     for key, (low, high) in EPISODE_RANGES.items():
-        _require_between(getattr(e, key), low, high, source, f"episode.{key}")
-
-
-def _require_between(value: float, low: float, high: float, source: str, key: str) -> None:
-    _require(low <= value <= high, source, key, f"must be in [{low:,g}, {high:,g}]", value)
-
-
-def _require(ok: bool, source: str, key: str, what: str, value: Any) -> None:
-    if not ok:
-        raise ConfigError(f"{source}: key '{key}' {what}, got {value!r}")
-
-
-def _require_probability(value: float, source: str, key: str) -> None:
-    _require(0.0 <= value <= 1.0, source, key, "must be a probability in [0, 1]", value)
+        require_between(getattr(e, key), low, high, source, f"episode.{key}")
 
 
 def check_components(config: EvolveConfig, source: str = "<config>") -> None:
@@ -470,65 +329,25 @@ def _check_options(config: EvolveConfig, source: str) -> None:
         raise ConfigError(f"{source}: key 'infancy.options': {error}") from None
 
 
-# ---------------------------------------------------------------------------- overrides
+# ---------------------------------------------------------------------------- the file format
 
 
-def with_overrides(
-    config: EvolveConfig, overrides: Mapping[str, Any], source: str = "command line"
-) -> EvolveConfig:
-    """A copy of ``config`` with dotted keys (``"experiment.seed"``) replaced, then validated."""
-    return config_from_dict(overridden(config_to_dict(config), overrides, source), source)
+EVOLVE_TOML: TomlConfig[EvolveConfig] = TomlConfig.of(
+    EvolveConfig,
+    validate,
+    special={"episode": TomlSection(EpisodeSettings, EPISODE_KEYS, default_episode)},
+    runtime_sections=RUNTIME_SECTIONS,
+)
+"""The experiment file format: ``[episode]`` is the simulator's settings, of which a file sets
+:data:`EPISODE_KEYS` over :func:`default_episode`."""
 
-
-def overridden(
-    data: dict[str, dict[str, Any]], overrides: Mapping[str, Any], source: str
-) -> dict[str, dict[str, Any]]:
-    """``data`` (nested tables) with dotted keys replaced; ConfigError for an unknown section."""
-    for dotted, value in overrides.items():
-        section, _, key = dotted.partition(".")
-        if section not in data or not key:
-            raise ConfigError(f"{source}: unknown key {dotted!r}")
-        data[section][key] = value
-    return data
-
-
-def parse_assignment(text: str) -> tuple[str, Any]:
-    """``"population.mu=8"`` -> ``("population.mu", 8)``; the value is a TOML value, or a bare
-    string when it does not parse as one."""
-    key, sep, raw = text.partition("=")
-    if not sep or not key.strip():
-        raise ConfigError(f"command line: --set expects KEY=VALUE, got {text!r}")
-    try:
-        value = tomllib.loads(f"v = {raw.strip()}")["v"]
-    except tomllib.TOMLDecodeError:
-        value = raw.strip()
-    except RecursionError:
-        raise ConfigError(f"command line: --set {key.strip()}: value nested too deep") from None
-    return key.strip(), value
-
-
-# ---------------------------------------------------------------------------- writing
-
-
-def config_to_dict(config: EvolveConfig) -> dict[str, dict[str, Any]]:
-    """Nested plain dicts (TOML-able), sections in declaration order."""
-    return {
-        name: {key: _plain(getattr(getattr(config, name), key)) for key in section_keys(name)}
-        for name in SECTIONS
-    }
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    return value
-
-
-def experiment_identity(config: EvolveConfig) -> dict[str, dict[str, Any]]:
-    """The sections that determine the results (everything but :data:`RUNTIME_SECTIONS`)."""
-    return {k: v for k, v in config_to_dict(config).items() if k not in RUNTIME_SECTIONS}
+load_config = EVOLVE_TOML.load
+parse_config = EVOLVE_TOML.parse
+config_from_dict = EVOLVE_TOML.from_tables
+config_to_dict = EVOLVE_TOML.to_tables
+config_to_toml = EVOLVE_TOML.to_toml
+with_overrides = EVOLVE_TOML.with_overrides
+experiment_identity = EVOLVE_TOML.identity
 
 
 def identity_differences(a: EvolveConfig, b: EvolveConfig) -> list[str]:
@@ -543,41 +362,10 @@ def identity_differences(a: EvolveConfig, b: EvolveConfig) -> list[str]:
     return differences
 
 
-def config_to_toml(config: EvolveConfig) -> str:
-    """TOML text that :func:`parse_config` reads back to an equal config."""
-    return tables_to_toml(config_to_dict(config))
-
-
-def tables_to_toml(tables: Mapping[str, Mapping[str, Any]]) -> str:
-    """TOML text of nested plain tables (one ``[section]`` each)."""
-    lines: list[str] = []
-    for section, table in tables.items():
-        lines.append(f"[{section}]")
-        lines.extend(f"{key} = {_toml_value(value)}" for key, value in table.items())
-        lines.append("")
-    return "\n".join(lines)
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, list):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    if isinstance(value, dict):
-        items = (f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items())
-        return "{" + ", ".join(items) + "}"
-    raise ConfigError(f"cannot write {value!r} as TOML")
-
-
 __all__ = [
     "EPISODE_KEYS",
     "EPISODE_RANGES",
+    "EVOLVE_TOML",
     "INHERITANCE_MODES",
     "MAX_BIRTHS",
     "MAX_EVALUATIONS",
@@ -585,13 +373,15 @@ __all__ = [
     "RUNTIME_SECTIONS",
     "BodyConfig",
     "BrainConfig",
-    "ConfigError",
+    "Death",
     "EvolveConfig",
     "ExecutionConfig",
     "ExperimentConfig",
     "InfancyConfig",
     "Inheritance",
+    "OptionValue",
     "PopulationConfig",
+    "PopulationScheme",
     "RecordingConfig",
     "check_components",
     "config_from_dict",
@@ -601,14 +391,7 @@ __all__ = [
     "experiment_identity",
     "identity_differences",
     "load_config",
-    "overridden",
-    "parse_assignment",
     "parse_config",
-    "parse_toml",
-    "read_config_text",
-    "section_keys",
-    "sections_from_tables",
-    "tables_to_toml",
     "validate",
     "with_overrides",
 ]

@@ -29,8 +29,9 @@ from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
-from ecosystem.experiment.config import ConfigError, EvolveConfig
+from ecosystem.experiment.config import EvolveConfig
 from ecosystem.experiment.store import IndividualRow, RunStore
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.population import GenerationCallback, RunProgressCallback
 from genome.errors import TolError
 

@@ -7,15 +7,14 @@ from pathlib import Path
 import pytest
 
 from ecosystem.experiment.config import (
-    ConfigError,
     EvolveConfig,
     config_to_toml,
     identity_differences,
     load_config,
-    parse_assignment,
     parse_config,
     with_overrides,
 )
+from ecosystem.experiment.typed_toml import ConfigError, parse_assignment
 from tests.ecosystem.tiny_evolve import tiny_evolve_toml
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.experiment.config import ConfigError, EvolveConfig, parse_config, with_overrides
+from ecosystem.experiment.config import EvolveConfig, parse_config, with_overrides
 from ecosystem.experiment.store import CheckpointRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.individual import Conception, live
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row
 from ecosystem.life.population import life_settings

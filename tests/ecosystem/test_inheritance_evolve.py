@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from brains.direct import DirectBrain
-from ecosystem.experiment.config import ConfigError
 from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.inheritance import Parent, check_mode, parent_from_row, passes_on_learning
 from genome.brain_genome import BrainGenome
 from genome.brain_genome import brain_genome_to_json as brain_to_json

@@ -13,8 +13,9 @@ from pathlib import Path
 import pytest
 
 import ecosystem
-from ecosystem.experiment.config import ConfigError, EvolveConfig, with_overrides
+from ecosystem.experiment.config import EvolveConfig, with_overrides
 from ecosystem.experiment.store import RunStore, StoreError
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.runs.evolution import run_evolution
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -12,7 +12,8 @@ import pytest
 
 from ecosystem.cli.evolve import requested_config, resumed_config
 from ecosystem.cli.main import build_parser
-from ecosystem.experiment.config import ConfigError, EvolveConfig, config_to_toml
+from ecosystem.experiment.config import EvolveConfig, config_to_toml
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.learner_setup import learner_options
 
 DEFAULT = Path(__file__).resolve().parents[2] / "experiments" / "default.toml"

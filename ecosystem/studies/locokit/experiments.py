@@ -16,7 +16,7 @@ import numpy as np
 from bodies.locokit import QuadrupedDesign, quadruped_plan
 from bodies.locokit_leg import LegEvaluation, LegLimits, evaluate_leg, narrow_limits
 from bodies.plan import BodyPlan
-from ecosystem.experiment.config import ConfigError
+from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.runs.replicate_statistics import spread_json
 from ecosystem.studies.locokit.legs import (
     DEFAULT_LEG_LIMITS,
