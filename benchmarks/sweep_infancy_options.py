@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from ecosystem.experiment.config import EvolveConfig, load_config, with_overrides  # noqa: E402
-from ecosystem.experiment.store import IndividualRow  # noqa: E402
+from ecosystem.experiment.run_rows import IndividualRow  # noqa: E402
 from ecosystem.life.individual import Conception, live  # noqa: E402
 from ecosystem.life.population import life_settings  # noqa: E402
 from ecosystem.life.reproduction import Breeder  # noqa: E402

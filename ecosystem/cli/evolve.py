@@ -161,7 +161,8 @@ def run_evolve(args: argparse.Namespace) -> int:
     is up, so a bad executor leaves no run behind.
     """
     from ecosystem.experiment.config import check_components, config_to_toml
-    from ecosystem.experiment.store import RunStore, check_new_run_directory
+    from ecosystem.experiment.run_directory import check_new_run_directory
+    from ecosystem.experiment.store import RunStore
     from ecosystem.runs.evolution import growing_recording
     from ecosystem.runs.executors import open_execution
 
@@ -362,7 +363,7 @@ def run_report(args: argparse.Namespace) -> int:
 
 def _refuse_damage(run: Path, summary: dict[str, Any]) -> None:
     """After the report of what could be read: StoreError (exit 2) naming what was skipped."""
-    from ecosystem.experiment.store import StoreError
+    from ecosystem.experiment.store_error import StoreError
 
     damaged = summary.get("damaged", [])
     if damaged:

@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _is_one_run(path: Path) -> bool:
     from ecosystem.experiment.arena_store import is_arena_run
-    from ecosystem.experiment.store import DB_NAME
+    from ecosystem.experiment.run_directory import DB_NAME
 
     return (path / DB_NAME).is_file() or is_arena_run(path)
 

@@ -35,7 +35,7 @@ import numpy as np
 from bodies.plan import BodyPlan
 from brains.base import Brain, Candidate
 from ecosystem.experiment.config import BrainConfig, InfancyConfig, Inheritance
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.life.life_checkpoint import LifeCheckpoint
 from ecosystem.sim.episode import EpisodeSettings
 from genome.body_encoding import AnyBodyGenome

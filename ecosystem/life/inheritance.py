@@ -31,7 +31,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ecosystem.experiment.config import INHERITANCE_MODES, Inheritance
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.experiment.typed_toml import ConfigError
 from genome.brain_genome import brain_genome_from_json
 from genome.genotype import Genotype

@@ -15,7 +15,8 @@ import pickle
 import time
 from dataclasses import dataclass
 
-from ecosystem.experiment.store import CheckpointRow, StoreError
+from ecosystem.experiment.run_rows import CheckpointRow
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.life.learning import InfancyCheckpoint
 
 

@@ -28,7 +28,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.life.individual import Conception, DevelopedBody
 from ecosystem.life.life_checkpoint import LifeCheckpoint
 

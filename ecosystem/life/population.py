@@ -47,7 +47,9 @@ from typing import Protocol, TypeVar
 import numpy as np
 
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.run_rows import GenerationRow, IndividualRow
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.life.individual import Conception, LifeSettings
 from ecosystem.life.inheritance import Parent, parent_from_row
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row

@@ -43,7 +43,7 @@ import rerun as rr
 
 from bodies.plan import BodyPlan
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.experiment.arena_store import ArenaEvent, CensusRow
+from ecosystem.experiment.arena_rows import ArenaEvent, CensusRow
 from ecosystem.life.arena.resident import Resident
 from ecosystem.runs.blueprints import arena_blueprint
 from ecosystem.runs.recorder import APPLICATION_ID, SIM_TIME

@@ -22,8 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.experiment.arena_store import ArenaEvent, ArenaIndividual, ArenaStore, CensusRow
-from ecosystem.experiment.store import StoreError
+from ecosystem.experiment.arena_rows import ArenaEvent, ArenaIndividual, CensusRow
+from ecosystem.experiment.arena_store import ArenaStore
+from ecosystem.experiment.store_error import StoreError
 
 DEFAULT_WINDOW = 10
 """Births per window of the fitness-over-births curve (paper 001 Fig. 4)."""

@@ -28,8 +28,9 @@ from ecosystem.experiment.arena_config import (
     arena_identity,
     parse_arena_config,
 )
-from ecosystem.experiment.arena_store import ArenaEvent, ArenaStore, CensusRow
-from ecosystem.experiment.store import StoreError
+from ecosystem.experiment.arena_rows import ArenaEvent, CensusRow
+from ecosystem.experiment.arena_store import ArenaStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.life.arena.engine import Arena
 from ecosystem.life.arena.resident import Resident
 from ecosystem.life.learner_setup import learner_options

@@ -30,7 +30,8 @@ from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import IndividualRow, RunStore
+from ecosystem.experiment.run_rows import IndividualRow
+from ecosystem.experiment.store import RunStore
 from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.population import GenerationCallback, RunProgressCallback
 from genome.errors import TolError
@@ -99,7 +100,7 @@ def run_evolution(
             raise
         return _run(store, checked, executor, progress)
     checked = checked_config(config)
-    from ecosystem.experiment.store import check_new_run_directory
+    from ecosystem.experiment.run_directory import check_new_run_directory
 
     check_new_run_directory(directory)
     return _run(directory, checked, executor, progress)

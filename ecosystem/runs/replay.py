@@ -28,7 +28,9 @@ import numpy as np
 
 from bodies.plan import BodyPlan
 from ecosystem.experiment.config import EvolveConfig, parse_config
-from ecosystem.experiment.store import IndividualRow, RunStore, StoreError
+from ecosystem.experiment.run_rows import IndividualRow
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.sim.outcome import Outcome
 from ecosystem.sim.recording import EpisodeRecorder
 

@@ -81,7 +81,7 @@ def find_run_directories(paths: Sequence[Path]) -> list[Path]:
 
 def _runs_in(path: Path) -> list[Path]:
     from ecosystem.experiment.arena_store import is_arena_run
-    from ecosystem.experiment.store import DB_NAME
+    from ecosystem.experiment.run_directory import DB_NAME
 
     if (path / DB_NAME).is_file() or is_arena_run(path):
         return [path]

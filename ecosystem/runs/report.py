@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from ecosystem.experiment.config import experiment_identity, parse_config
-from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore
+from ecosystem.experiment.run_rows import GenerationRow, IndividualRow
+from ecosystem.experiment.store import RunStore
 
 
 def run_summary(store: RunStore) -> dict[str, Any]:

@@ -16,7 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from ecosystem.experiment.store import fsync_path
+from ecosystem.experiment.run_directory import fsync_path
 from genome.errors import TolError
 
 MERGE_TIMEOUT_S = 3600.0

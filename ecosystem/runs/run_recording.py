@@ -46,13 +46,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ecosystem.experiment.config import EvolveConfig, config_to_toml
-from ecosystem.experiment.store import (
-    RRD_NAME,
-    GenerationRow,
-    IndividualRow,
-    RunStore,
-    fsync_path,
-)
+from ecosystem.experiment.run_directory import RRD_NAME, fsync_path
+from ecosystem.experiment.run_rows import GenerationRow, IndividualRow
+from ecosystem.experiment.store import RunStore
 from ecosystem.runs import rrd_files
 from ecosystem.runs.replay import (
     individual_prefix,

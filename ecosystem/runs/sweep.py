@@ -33,7 +33,9 @@ from typing import Any, Literal
 
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import DB_NAME, GenerationRow, RunStore
+from ecosystem.experiment.run_directory import DB_NAME
+from ecosystem.experiment.run_rows import GenerationRow
+from ecosystem.experiment.store import RunStore
 from ecosystem.runs.sweep_plan import MANIFEST_NAME, SweepError, SweepPlan, SweepRun, continued
 
 RunState = Literal["new", "partial", "done"]

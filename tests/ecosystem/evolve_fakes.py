@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.life.individual import (
     Conception,
     DevelopmentFailure,

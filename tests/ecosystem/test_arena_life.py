@@ -99,7 +99,7 @@ def test_an_autonomous_arena_reseeds_and_its_robots_die_of_age(tmp_path: Path) -
 
 
 def test_the_arena_api_refuses_a_second_run_and_a_finished_resume(tmp_path: Path) -> None:
-    from ecosystem.experiment.store import StoreError
+    from ecosystem.experiment.store_error import StoreError
 
     run_arena(_config(), tmp_path / "run")
     with pytest.raises(StoreError, match="already holds an arena run"):
@@ -166,7 +166,7 @@ def test_a_damaged_checkpoint_is_a_store_error_and_the_run_is_left_as_it_was(
 ) -> None:
     import sqlite3
 
-    from ecosystem.experiment.store import StoreError
+    from ecosystem.experiment.store_error import StoreError
 
     run_arena(_config(), tmp_path / "run", until_s=5.0)
     database = tmp_path / "run" / "arena.sqlite"

@@ -15,7 +15,7 @@ from rerun.chunk import RrdReader
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.experiment.arena_store import ArenaEvent, CensusRow
+from ecosystem.experiment.arena_rows import ArenaEvent, CensusRow
 from ecosystem.life.arena.resident import Resident
 from ecosystem.runs.arena_recording import (
     ArenaRecording,

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.experiment.arena_store import ArenaEvent, ArenaIndividual, ArenaStore, CensusRow
-from ecosystem.experiment.store import StoreError
+from ecosystem.experiment.arena_rows import ArenaEvent, ArenaIndividual, CensusRow
+from ecosystem.experiment.arena_store import ArenaStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.runs.arena_report import arena_report, plot_arena, report_json
 
 

@@ -8,14 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.experiment.arena_store import (
-    ArenaEvent,
-    ArenaIndividual,
-    ArenaStore,
-    CensusRow,
-    is_arena_run,
-)
-from ecosystem.experiment.store import StoreError
+from ecosystem.experiment.arena_rows import ArenaEvent, ArenaIndividual, CensusRow
+from ecosystem.experiment.arena_store import ArenaStore, is_arena_run
+from ecosystem.experiment.store_error import StoreError
 
 
 def _individual(i: int, **changes: object) -> ArenaIndividual:
@@ -86,7 +81,7 @@ def test_one_writer_at_a_time_and_a_killed_writer_leaves_no_lock(tmp_path: Path)
     holder = context.Process(target=_hold_lock, args=(str(tmp_path / "run"), ready, release))
     holder.start()
     assert ready.wait(30)
-    with pytest.raises(StoreError, match="another process is writing"):
+    with pytest.raises(StoreError, match=r"another process \(pid \d+\) is writing"):
         ArenaStore.open(tmp_path / "run", write=True)
     holder.kill()
     holder.join()

@@ -10,7 +10,9 @@ from pathlib import Path
 import pytest
 
 from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
-from ecosystem.experiment.store import IndividualRow, RunStore, StoreError
+from ecosystem.experiment.run_rows import IndividualRow
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.life.population import dies, diversity, evolve, survivors, total_births
 from tests.ecosystem.evolve_fakes import FakeConceiver, fake_body, fake_live, fake_signature
 

@@ -8,7 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from ecosystem.experiment.config import EvolveConfig, PopulationConfig, config_to_toml
-from ecosystem.experiment.store import IndividualRow, RunStore
+from ecosystem.experiment.run_rows import IndividualRow
+from ecosystem.experiment.store import RunStore
 from ecosystem.life.individual import Conception
 from ecosystem.life.parallel_lives import expected_cost
 from ecosystem.life.population import evolve

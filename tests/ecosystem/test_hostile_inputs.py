@@ -365,7 +365,7 @@ def test_parameters_outside_a_brains_bounds(
 
 def _stored_run(directory: Path) -> Path:
     """A run directory holding one individual and one generation, written directly."""
-    from ecosystem.experiment.store import GenerationRow, IndividualRow
+    from ecosystem.experiment.run_rows import GenerationRow, IndividualRow
 
     config = EvolveConfig()
     with RunStore.create(directory, config_toml=config_to_toml(config)) as store:

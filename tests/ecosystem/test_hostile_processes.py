@@ -17,7 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ecosystem.experiment.store import LOCK_NAME, RunLock, RunStore, StoreError
+from ecosystem.experiment.run_directory import LOCK_NAME, RunLock
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.runs.executors import RetryingProcessPool
 
 pytestmark = pytest.mark.skipif(sys.platform != "linux", reason="Linux process model")
@@ -122,7 +124,7 @@ def test_the_cli_refuses_a_second_evolve_writer_with_one_line(
     from ecosystem.cli.main import main
 
     run = _new_run(tmp_path / "run")
-    lock = RunLock.acquire(run)  # this process writes; a resume would be a second writer
+    lock = RunLock.acquire(run / LOCK_NAME)  # this process writes: a resume is a second writer
     try:
         assert main(["evolve", "--run", str(run), "--resume"]) == 2
     finally:

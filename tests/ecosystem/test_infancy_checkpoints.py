@@ -11,7 +11,9 @@ from pathlib import Path
 import pytest
 
 from ecosystem.experiment.config import EvolveConfig, parse_config, with_overrides
-from ecosystem.experiment.store import CheckpointRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.run_rows import CheckpointRow, IndividualRow
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.individual import Conception, live
 from ecosystem.life.life_checkpoint import LifeCheckpoint, checkpoint_from_row, checkpoint_row

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from brains.direct import DirectBrain
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.inheritance import Parent, check_mode, parent_from_row, passes_on_learning
 from genome.brain_genome import BrainGenome

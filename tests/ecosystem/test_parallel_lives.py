@@ -10,7 +10,7 @@ from typing import Any
 
 import pytest
 
-from ecosystem.experiment.store import IndividualRow
+from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.life.individual import Conception
 from ecosystem.life.life_checkpoint import LifeCheckpoint
 from ecosystem.life.parallel_lives import (

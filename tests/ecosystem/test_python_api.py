@@ -14,7 +14,8 @@ import pytest
 
 import ecosystem
 from ecosystem.experiment.config import EvolveConfig, with_overrides
-from ecosystem.experiment.store import RunStore, StoreError
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.runs.evolution import run_evolution
 

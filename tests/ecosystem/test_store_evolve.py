@@ -13,7 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore, StoreError
+from ecosystem.experiment.run_rows import GenerationRow, IndividualRow
+from ecosystem.experiment.store import RunStore
+from ecosystem.experiment.store_error import StoreError
 
 
 def row(individual_id: int, generation: int = 0, slot: int | None = None) -> IndividualRow:

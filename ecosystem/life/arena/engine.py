@@ -48,8 +48,9 @@ import numpy as np
 
 from brains.base import Controller
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.experiment.arena_store import ArenaEvent, ArenaIndividual, ArenaStore, CensusRow
-from ecosystem.experiment.store import StoreError
+from ecosystem.experiment.arena_rows import ArenaEvent, ArenaIndividual, CensusRow
+from ecosystem.experiment.arena_store import ArenaStore
+from ecosystem.experiment.store_error import StoreError
 from ecosystem.life.arena.autonomous import AutonomousReproduction
 from ecosystem.life.arena.birth_placement import Placement, place
 from ecosystem.life.arena.central import CentralSelection

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ecosystem.experiment.arena_store import ArenaIndividual
+from ecosystem.experiment.arena_rows import ArenaIndividual
 from ecosystem.life.windows import WindowLearning
 
 INFANT = "infant"
