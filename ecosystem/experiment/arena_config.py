@@ -244,8 +244,6 @@ ARENA_TOML: TomlConfig[ArenaConfig] = TomlConfig.of(
 
 load_arena_config = ARENA_TOML.load
 parse_arena_config = ARENA_TOML.parse
-arena_config_from_dict = ARENA_TOML.from_tables
-arena_config_to_dict = ARENA_TOML.to_tables
 arena_config_to_toml = ARENA_TOML.to_toml
 with_arena_overrides = ARENA_TOML.with_overrides
 arena_identity = ARENA_TOML.identity
@@ -261,8 +259,6 @@ __all__ = [
     "AutonomousSection",
     "CentralSection",
     "Clinic",
-    "arena_config_from_dict",
-    "arena_config_to_dict",
     "arena_config_to_toml",
     "arena_identity",
     "load_arena_config",

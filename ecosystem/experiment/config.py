@@ -343,8 +343,6 @@ EVOLVE_TOML: TomlConfig[EvolveConfig] = TomlConfig.of(
 
 load_config = EVOLVE_TOML.load
 parse_config = EVOLVE_TOML.parse
-config_from_dict = EVOLVE_TOML.from_tables
-config_to_dict = EVOLVE_TOML.to_tables
 config_to_toml = EVOLVE_TOML.to_toml
 with_overrides = EVOLVE_TOML.with_overrides
 experiment_identity = EVOLVE_TOML.identity
@@ -384,8 +382,6 @@ __all__ = [
     "PopulationScheme",
     "RecordingConfig",
     "check_components",
-    "config_from_dict",
-    "config_to_dict",
     "config_to_toml",
     "default_episode",
     "experiment_identity",

@@ -18,15 +18,13 @@ the one writer) is :mod:`ecosystem.experiment.run_directory`; the rows are
 Only the run's main process writes; workers return results to it. One process at a time may
 write a run: :meth:`RunStore.create` and ``RunStore.open(..., writer=True)`` take the run's
 :class:`~ecosystem.experiment.run_directory.RunLock` and a second writer is refused at once. A
-process killed at any moment
-leaves every committed row intact (SQLite's WAL journal, ``synchronous=FULL``) and nothing
-half-written.
+process killed at any moment leaves every committed row intact (SQLite's WAL journal,
+``synchronous=FULL``: :mod:`ecosystem.experiment.sqlite_files`) and nothing half-written.
 
 Damage (a damaged database page, a row whose JSON does not decode) is a :class:`StoreError`
 naming the run, the table and the row; a writer checks the whole database before it starts, so a
 damaged run is refused before anything in its directory changes
-(:func:`~ecosystem.experiment.run_directory.left_as_found`).
-Readers (``tol report``, ``tol replay``) only read; on read-only storage they open the database
+(:func:`~ecosystem.experiment.run_directory.left_as_found`). Readers (``tol report``, ``tol replay``) only read; on read-only storage they open the database
 read-only (immutable when SQLite cannot make its shared-memory file there: rows a killed writer
 left in an un-checkpointed WAL are then not seen), and :meth:`RunStore.readable_individuals`
 reads around damaged rows.

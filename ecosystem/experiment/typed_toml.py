@@ -162,6 +162,16 @@ def parse_toml(text: str, source: str) -> dict[str, Any]:
         raise ConfigError(f"{source}: TOML nested too deep to read") from None
 
 
+_SCALARS: dict[type, tuple[str, Callable[[Any], bool]]] = {
+    bool: ("true or false", lambda value: isinstance(value, bool)),
+    int: ("an integer", lambda value: isinstance(value, int) and not isinstance(value, bool)),
+    float: ("a number",
+            lambda value: isinstance(value, int | float) and not isinstance(value, bool)),
+    str: ("a string", lambda value: isinstance(value, str)),
+}
+"""Scalar key type -> what its values must be (for the message) and whether a value is one."""
+
+
 def checked_value(value: Any, hint: Any, key: str, source: str) -> Any:
     """``value`` of ``key`` if it has the type ``hint`` (an int is a float), else ConfigError."""
     origin = get_origin(hint)
@@ -180,25 +190,14 @@ def checked_value(value: Any, hint: Any, key: str, source: str) -> Any:
             if isinstance(option_value, dict):
                 raise ConfigError(f"{source}: key '{key}.{option}' must not be a table")
         return dict(value)
-    if hint is bool:
-        if not isinstance(value, bool):
-            raise ConfigError(f"{source}: key '{key}' must be true or false, got {value!r}")
-        return value
-    if hint is int:
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{source}: key '{key}' must be an integer, got {value!r}")
-        return value
-    if hint is float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConfigError(f"{source}: key '{key}' must be a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ConfigError(f"{source}: key '{key}' must be finite, got {value!r}")
-        return float(value)
-    if hint is str:
-        if not isinstance(value, str):
-            raise ConfigError(f"{source}: key '{key}' must be a string, got {value!r}")
-        return value
-    raise ConfigError(f"{source}: key '{key}' has an unsupported type {hint}")  # pragma: no cover
+    if hint not in _SCALARS:  # pragma: no cover - a section field of another type
+        raise ConfigError(f"{source}: key '{key}' has an unsupported type {hint}")
+    what, fits = _SCALARS[hint]
+    if not fits(value):
+        raise ConfigError(f"{source}: key '{key}' must be {what}, got {value!r}")
+    if hint is float and not math.isfinite(value):
+        raise ConfigError(f"{source}: key '{key}' must be finite, got {value!r}")
+    return float(value) if hint is float else value
 
 
 def require(ok: bool, source: str, key: str, what: str, value: Any) -> None:

@@ -130,14 +130,14 @@ def _evolve_series(directory: Path, axis: str, statistic: str) -> RunSeries:
             x = [float(row.generation) for row in rows]
             y = [float(getattr(row, statistic)) for row in rows]
         else:
-            y = list(np.maximum.accumulate(_evaluations(store.individuals())))
+            y = list(np.maximum.accumulate(evaluations_in_birth_order(store.individuals())))
             x = [float(k) for k in range(1, len(y) + 1)]
     return RunSeries(directory=directory, kind="evolve", seed=config.experiment.seed,
                      identity=_flat(experiment_identity(config)),
                      fitness=config.episode.fitness, x=tuple(x), y=tuple(float(v) for v in y))
 
 
-def _evaluations(individuals: Sequence[Any]) -> list[float]:
+def evaluations_in_birth_order(individuals: Sequence[Any]) -> list[float]:
     """Every evaluation's fitness in birth order, up to the first individual not stored."""
     values: list[float] = []
     for expected, row in enumerate(sorted(individuals, key=lambda r: r.id), start=1):
@@ -231,7 +231,7 @@ def replicate_report(
         "x_label": x_label(axis),
         "y_label": y_label(axis, statistic, fitness, window),
         "groups": [_group_entry(name, members) for name, members in groups],
-        "points": [_point_entry(point, groups) for point in points],
+        "points": [point_entry(point, groups) for point in points],
     }
 
 
@@ -261,8 +261,10 @@ def _group_entry(name: str, members: Sequence[RunSeries]) -> dict[str, Any]:
     }
 
 
-def _point_entry(point: str | float,
-                 groups: Sequence[tuple[str, list[RunSeries]]]) -> dict[str, Any]:
+def point_entry(point: str | float,
+                groups: Sequence[tuple[str, list[RunSeries]]]) -> dict[str, Any]:
+    """The groups' values at ``point`` (an x, or ``"end"``: each run's last value, with the
+    range of their x), their spread and the pairwise comparisons of the groups."""
     samples: dict[str, list[float]] = {}
     end_x: list[float] = []
     for name, members in groups:
@@ -333,9 +335,11 @@ __all__ = [
     "STATISTICS",
     "ReportError",
     "RunSeries",
+    "evaluations_in_birth_order",
     "find_run_directories",
     "grouped",
     "markdown_table",
+    "point_entry",
     "replicate_report",
     "run_series",
     "value_at",

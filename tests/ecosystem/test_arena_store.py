@@ -112,3 +112,37 @@ def test_a_new_run_never_mixes_with_other_files(tmp_path: Path) -> None:
     (tmp_path / "file").write_text("")
     with pytest.raises(StoreError, match="not a directory"):
         ArenaStore.create(tmp_path / "file", "")
+
+
+def test_the_tables_keep_the_columns_of_runs_made_before(tmp_path: Path) -> None:
+    """(name, type, NOT NULL, primary key) per column, as arena runs have always stored them."""
+    import sqlite3
+
+    ArenaStore.create(tmp_path / "run", "").close()
+    db = sqlite3.connect(tmp_path / "run" / "arena.sqlite")
+    columns = {name: [(r[1], r[2], r[3], r[5]) for r in db.execute(f"PRAGMA table_info({name})")]
+               for name in ("individuals", "events", "census", "checkpoints")}
+    db.close()
+    real, integer, text = "REAL", "INTEGER", "TEXT"
+    assert columns == {
+        "individuals": [
+            ("id", integer, 0, 1), ("parents", text, 1, 0), ("origin", text, 1, 0),
+            ("born_s", real, 1, 0), ("died_s", real, 0, 0), ("cause", text, 0, 0),
+            ("body_genome", text, 1, 0), ("brain_genome", text, 1, 0),
+            ("learned_brain", text, 1, 0), ("fitness", real, 1, 0),
+            ("infancy_fitness", real, 1, 0), ("windows", integer, 1, 0),
+            ("curve", text, 1, 0), ("descriptors", text, 1, 0),
+        ],
+        "events": [
+            ("seq", integer, 0, 1), ("time_s", real, 1, 0), ("kind", text, 1, 0),
+            ("subject", integer, 0, 0), ("others", text, 1, 0), ("detail", text, 1, 0),
+        ],
+        "census": [
+            ("time_s", real, 0, 1), ("population", integer, 1, 0), ("adults", integer, 1, 0),
+            ("births", integer, 1, 0), ("deaths", integer, 1, 0),
+            ("median_fitness", real, 0, 0), ("best_fitness", real, 0, 0),
+        ],
+        "checkpoints": [
+            ("time_s", real, 0, 1), ("next_seq", integer, 1, 0), ("state", "BLOB", 1, 0),
+        ],
+    }

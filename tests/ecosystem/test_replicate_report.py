@@ -9,10 +9,10 @@ from typing import Any
 
 from ecosystem.runs.replicate_report import (
     RunSeries,
-    _evaluations,
-    _point_entry,
+    evaluations_in_birth_order,
     grouped,
     markdown_table,
+    point_entry,
     value_at,
 )
 
@@ -43,19 +43,19 @@ def test_groups_are_named_by_the_keys_that_vary_seed_aside() -> None:
 def test_a_killed_run_counts_the_evaluations_born_before_its_first_missing_individual() -> None:
     rows = [SimpleNamespace(id=i, curve=curve) for i, curve in
             [(1, (1.0, 2.0)), (2, (0.5,)), (4, (9.0,))]]  # 3 was not stored when it was killed
-    assert _evaluations(rows) == [1.0, 2.0, 0.5]
+    assert evaluations_in_birth_order(rows) == [1.0, 2.0, 0.5]
 
 
 def test_points_compare_the_runs_that_reached_them() -> None:
     groups = [("a", [_series(1, [1, 2], [1.0, 2.0]), _series(2, [1], [3.0])]),
               ("b", [_series(3, [1, 2], [4.0, 5.0])])]
-    end = _point_entry("end", groups)
+    end = point_entry("end", groups)
     assert end["x_range"] == [1, 2]
     assert [(g["name"], g["n"], g["median"]) for g in end["groups"]] == [("a", 2, 2.5),
                                                                          ("b", 1, 5.0)]
     (comparison,) = end["comparisons"]
     assert (comparison["u"], comparison["vargha_delaney_a"]) == (0.0, 0.0)
-    at_2 = _point_entry(2.0, groups)
+    at_2 = point_entry(2.0, groups)
     assert [g["n"] for g in at_2["groups"]] == [1, 1]  # run 2 stopped at x = 1
     table = markdown_table({"axis": "evaluation", "groups": [{"name": "a"}, {"name": "b"}],
                             "points": [end, at_2]})
