@@ -24,10 +24,11 @@ process killed at any moment leaves every committed row intact (SQLite's WAL jou
 Damage (a damaged database page, a row whose JSON does not decode) is a :class:`StoreError`
 naming the run, the table and the row; a writer checks the whole database before it starts, so a
 damaged run is refused before anything in its directory changes
-(:func:`~ecosystem.experiment.run_directory.left_as_found`). Readers (``tol report``, ``tol replay``) only read; on read-only storage they open the database
-read-only (immutable when SQLite cannot make its shared-memory file there: rows a killed writer
-left in an un-checkpointed WAL are then not seen), and :meth:`RunStore.readable_individuals`
-reads around damaged rows.
+(:func:`~ecosystem.experiment.run_directory.left_as_found`). Readers (``tol report``,
+``tol replay``) only read; on read-only storage they open the database read-only (immutable when
+SQLite cannot make its shared-memory file there: rows a killed writer left in an
+un-checkpointed WAL are then not seen), and :meth:`RunStore.readable_individuals` reads around
+damaged rows.
 """
 
 from __future__ import annotations

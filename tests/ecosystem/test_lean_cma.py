@@ -90,6 +90,8 @@ def test_the_setting_is_made_once_per_process() -> None:
 
 
 def test_worker_processes_import_cma_lean() -> None:
-    loaded = run_python("import sys\nimport ecosystem.runs.worker_imports\nimport cma\n"
+    loaded = run_python("import sys\n"
+                        "from ecosystem.runs.worker_start import import_worker_modules\n"
+                        "import_worker_modules()\nimport cma\n"
                         f"print('cma', *[n for n in {NOT_FOR_ASK_AND_TELL!r} if n in sys.modules])")
     assert loaded == "cma"
