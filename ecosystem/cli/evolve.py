@@ -119,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
 
 def cli_overrides(args: argparse.Namespace) -> dict[str, Any]:
     """The config keys the command line sets."""
-    from ecosystem.experiment.config import parse_assignment
+    from ecosystem.experiment.typed_toml import parse_assignment
 
     overrides: dict[str, Any] = dict(parse_assignment(text) for text in args.set)
     if args.inheritance is not None:
@@ -161,7 +161,8 @@ def run_evolve(args: argparse.Namespace) -> int:
     is up, so a bad executor leaves no run behind.
     """
     from ecosystem.experiment.config import check_components, config_to_toml
-    from ecosystem.experiment.store import RunStore, check_new_run_directory
+    from ecosystem.experiment.run_directory import check_new_run_directory
+    from ecosystem.experiment.store import RunStore
     from ecosystem.runs.evolution import growing_recording
     from ecosystem.runs.executors import open_execution
 
@@ -362,7 +363,7 @@ def run_report(args: argparse.Namespace) -> int:
 
 def _refuse_damage(run: Path, summary: dict[str, Any]) -> None:
     """After the report of what could be read: StoreError (exit 2) naming what was skipped."""
-    from ecosystem.experiment.store import StoreError
+    from ecosystem.experiment.store_error import StoreError
 
     damaged = summary.get("damaged", [])
     if damaged:

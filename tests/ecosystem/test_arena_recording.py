@@ -16,7 +16,7 @@ from bodies.kinematics import trajectory_link_motions
 from bodies.library import reference_plan
 from bodies.plan import BodyPlan
 from ecosystem.experiment.arena_config import ArenaConfig
-from ecosystem.experiment.arena_store import ArenaEvent, CensusRow
+from ecosystem.experiment.arena_rows import ArenaEvent, CensusRow
 from ecosystem.life.arena.resident import Resident
 from ecosystem.runs.arena_recording import (
     ArenaRecording,
