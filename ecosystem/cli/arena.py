@@ -11,7 +11,7 @@ continues a run that was interrupted (even by kill -9) from its last checkpoint,
 stored in it. ``--connect [URL]`` streams the recording to a running Rerun viewer (``rerun``
 listens at the default URL; ``rerun --serve-grpc`` prints its URL), ``--serve`` serves a viewer
 from the run and prints the address to open, the same options as ``tol evolve``
-(:mod:`ecosystem.cli.live`); the recording is also written to ``RUN/arena.rrd`` unless
+(:mod:`ecosystem.cli.viewer`); the recording is also written to ``RUN/arena.rrd`` unless
 ``--no-rrd``. A progress bar (simulated time, population, births) goes to stderr.
 """
 
@@ -24,8 +24,8 @@ from typing import Any
 
 from ecosystem.cli.arguments import seed
 from ecosystem.cli.errors import UserError
-from ecosystem.cli.live import add_live_arguments, check_live_arguments, live_viewer
 from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.viewer import add_viewer_arguments, opened_viewer, requested_viewer
 from ecosystem.experiment.arena_config import ArenaConfig
 
 
@@ -38,7 +38,7 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=seed, default=None, help="override experiment.seed")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override any config key, e.g. central.births=20 (repeatable)")
-    add_live_arguments(parser, "the recording")
+    add_viewer_arguments(parser, "the recording")
     parser.add_argument("--live", dest="connect", default=None, help=argparse.SUPPRESS)
     parser.add_argument("--no-rrd", action="store_true", help="do not write RUN/arena.rrd")
     parser.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
@@ -77,10 +77,10 @@ def run(args: argparse.Namespace) -> int:
 
     config = requested_config(args)
     run_dir = args.run or Path("runs") / f"{config.experiment.name}-{config.experiment.seed}"
-    check_live_arguments(args)
-    with live_viewer(args) as live, _ArenaProgress() as progress:
+    viewer = requested_viewer(args)
+    with opened_viewer(viewer) as opened, _ArenaProgress() as progress:
         summary = run_arena(config, run_dir, resume=args.resume,
-                            live_url=None if live is None else live.url,
+                            viewer_url=None if opened is None else opened.url,
                             progress=progress.census)
     if args.json:
         print(json.dumps({k: str(v) if isinstance(v, Path) else v

@@ -1,5 +1,5 @@
 """The ``tol`` command: one module under ``ecosystem.cli`` per group of commands (``bodies``,
-``simulate``, ``learn``, ``evolve``, ``locokit``, ``hexapod``, ``biped``).
+``simulate``, ``learn``, ``evolve``, ``replay``, ``report``, ...).
 
 Each command module exposes ``add_arguments(command, parser)`` and ``run(args) -> int``. Errors
 that are the user's exit with code 2 and one line on stderr, never a traceback: a bad argument
@@ -28,7 +28,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("simulate", "simulate one body with one brain for one episode"),
     "learn": ("learn", "let a body learn to walk (infancy) with one learner"),
     "evolve": ("evolve", "run a population (the Triangle of Life)"),
-    "replay": ("evolve", "re-simulate a stored individual and record it"),
+    "replay": ("replay", "re-simulate a stored individual and record it"),
     "report": ("report", "summarize a run, or several runs and sweeps: tables, plots, JSON"),
     "replicate": ("replicate", "run an experiment over many seeds and a grid of settings"),
     "arena": ("arena", "a population living in one arena: born, learning, mating (paper 001)"),

@@ -62,13 +62,10 @@ def _points(text: str) -> tuple[float, ...]:
 
 def run(args: argparse.Namespace) -> int:
     if len(args.run) == 1 and _is_one_run(args.run[0]):
-        from ecosystem.cli.evolve import run_report
-
         if args.axis or args.statistic or args.at or args.pdf:
             raise UserError("--x, --statistic, --at and --pdf are for reports across runs; "
                             "give several runs or a sweep directory")
-        single = argparse.Namespace(**{**vars(args), "run": args.run[0]})
-        return run_report(single)
+        return run_report(args.run[0], png=args.png, as_json=args.json)
     return run_replicates(args)
 
 
@@ -77,6 +74,72 @@ def _is_one_run(path: Path) -> bool:
     from ecosystem.experiment.store import DB_NAME
 
     return (path / DB_NAME).is_file() or is_arena_run(path)
+
+
+def run_report(run: Path, *, png: Path | None, as_json: bool) -> int:
+    """The report of one run (``png``: the plot to write, default ``RUN/fitness.png`` unless
+    ``as_json``); StoreError (exit 2) after it when parts of the database were damaged."""
+    from ecosystem.experiment.arena_store import is_arena_run
+    from ecosystem.experiment.store import open_run
+    from ecosystem.runs.report import plot_fitness, print_table, run_summary
+
+    if is_arena_run(run):
+        return run_arena_report(run, png=png, as_json=as_json)
+    with open_run(run) as store:
+        summary = run_summary(store)
+    if png is None and not as_json:
+        png = run / "fitness.png"  # the table comes with a plot; JSON only when asked
+    if png is not None:
+        plot_fitness(summary, writable_output(png))
+    if as_json:
+        print(json.dumps(summary), flush=True)
+    else:
+        from rich.console import Console
+
+        print_table(summary, Console())
+        if png is not None:
+            print(f"plot: {png}", flush=True)
+    _refuse_damage(run, summary)
+    return 0
+
+
+def _refuse_damage(run: Path, summary: dict[str, Any]) -> None:
+    """After the report of what could be read: StoreError (exit 2) naming what was skipped."""
+    from ecosystem.experiment.store import StoreError
+
+    damaged = summary.get("damaged", [])
+    if damaged:
+        more = f" (and {len(damaged) - 1} more)" if len(damaged) > 1 else ""
+        raise StoreError(
+            f"{run}: the report skipped {len(damaged)} damaged part(s) of the database: "
+            f"{damaged[0]}{more}"
+        )
+
+
+def run_arena_report(run: Path, *, png: Path | None, as_json: bool) -> int:
+    """The report of an arena run: fitness over births (paper 001 Fig. 4), the population over
+    time, and with ``as_json`` the individuals and events."""
+    from ecosystem.runs.arena_report import arena_report, plot_arena, report_json
+
+    report = arena_report(run)
+    if png is None and not as_json:
+        png = run / "fitness.png"
+    if png is not None:
+        plot_arena(report, writable_output(png))
+    if as_json:
+        print(report_json(report))
+        return 0
+    counts = report["counts"]
+    print(f"arena run {run} ({report['scheme']}): {counts['births']} births, "
+          f"deaths {counts['deaths']}, matings {counts['matings']}, "
+          f"miscarriages {counts['miscarriages']}, reseeds {counts['reseeds']}")
+    for window in report["windows"]:
+        median = "-" if window["median"] is None else f"{window['median']:.2f}"
+        print(f"  births {window['first']:>4}-{window['last']:<4} "
+              f"median speed {median} cm/s ({window['samples']} samples)")
+    if png is not None:
+        print(f"plot: {png}")
+    return 0
 
 
 def run_replicates(args: argparse.Namespace) -> int:
@@ -116,4 +179,4 @@ def _strict(value: Any) -> Any:
     return value
 
 
-__all__ = ["add_arguments", "run", "run_replicates"]
+__all__ = ["add_arguments", "run", "run_arena_report", "run_replicates", "run_report"]

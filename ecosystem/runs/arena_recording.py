@@ -229,9 +229,9 @@ class ArenaRecording:
     """
 
     def __init__(self, stream: rr.RecordingStream, path: Path | None, config: ArenaConfig, *,
-                 sample_hz: float, live_url: str | None, flush_interval_s: float):
+                 sample_hz: float, viewer_url: str | None, flush_interval_s: float):
         self.stream, self.path, self.config = stream, path, config
-        self.live_url = live_url
+        self.viewer_url = viewer_url
         self.pose_interval_ticks = max(1, round(CHECK_HZ / sample_hz))
         self.flush_interval_s = flush_interval_s
         self._shapes: dict[int, list[ShapeSet]] = {}
@@ -240,15 +240,15 @@ class ArenaRecording:
         self._edges: list[tuple[str, str]] = []
         self._batch_cache: tuple[tuple[tuple[int, int], ...], PoseBatch] | None = None
         self._last_flush = time.monotonic()
-        self._live_warned = False
+        self._viewer_warned = False
         self._closed = False
 
     @classmethod
-    def open(cls, path: str | Path | None, config: ArenaConfig, *, live_url: str | None = None,
+    def open(cls, path: str | Path | None, config: ArenaConfig, *, viewer_url: str | None = None,
              sample_hz: float | None = None, recording_id: str | None = None,
              flush_interval_s: float = 2.0) -> ArenaRecording:
         """Record to the file ``path`` (overwritten; None: no file) and, with
-        ``live_url`` (e.g. ``rerun+http://127.0.0.1:9876/proxy``), to a viewer as well.
+        ``viewer_url`` (e.g. ``rerun+http://127.0.0.1:9876/proxy``), to a viewer as well.
         ``sample_hz``: pose samples per simulated second (default: ``recording.sample_hz``);
         ``flush_interval_s``: wall time between two flushes of the file."""
         if path is not None:
@@ -259,10 +259,10 @@ class ArenaRecording:
             raise ValueError(f"sample_hz must be positive, got {hz}")
         stream = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
         sinks: list[Any] = [] if path is None else [rr.FileSink(path)]
-        if live_url is not None:
-            sinks.append(rr.GrpcSink(live_url))
+        if viewer_url is not None:
+            sinks.append(rr.GrpcSink(viewer_url))
         stream.set_sinks(*sinks, default_blueprint=arena_blueprint())
-        recording = cls(stream, path, config, sample_hz=hz, live_url=live_url,
+        recording = cls(stream, path, config, sample_hz=hz, viewer_url=viewer_url,
                         flush_interval_s=flush_interval_s)
         recording._log_scene()
         return recording
@@ -331,13 +331,13 @@ class ArenaRecording:
         cannot be reached is reported once in the log and otherwise ignored)."""
         self._last_flush = time.monotonic()
         try:
-            self.stream.flush(timeout_sec=0.2 if self._live_warned else 5.0)
+            self.stream.flush(timeout_sec=0.2 if self._viewer_warned else 5.0)
         except RuntimeError as error:  # the gRPC sink; the file sink is flushed before it
-            if self.live_url is None:
+            if self.viewer_url is None:
                 raise
-            if not self._live_warned:
-                log.warning("live viewer at %s: %s", self.live_url, error)
-                self._live_warned = True
+            if not self._viewer_warned:
+                log.warning("live viewer at %s: %s", self.viewer_url, error)
+                self._viewer_warned = True
 
     def close(self) -> None:
         """Flush, write the file's footer and close; safe to call twice."""

@@ -8,7 +8,7 @@
 :func:`run_arena` creates the run directory (or, with ``resume=True``, continues the run in it
 from its last checkpoint, with the config stored in it), runs the arena to its end with the store
 (:mod:`ecosystem.experiment.arena_store`) written as things happen, records it in Rerun
-(``RUN/arena.rrd``, and a live viewer when ``live_url`` is given) and returns a summary. Progress
+(``RUN/arena.rrd``, and a viewer when ``viewer_url`` is given) and returns a summary. Progress
 goes to the optional ``progress`` callback once per simulated second.
 """
 
@@ -37,7 +37,7 @@ from ecosystem.runs.arena_recording import ArenaRecording
 
 RRD_NAME = "arena.rrd"
 
-ProgressCallback = Callable[[CensusRow, float], None]
+CensusProgressCallback = Callable[[CensusRow, float], None]
 """Called with each census row and the run's end time (s of simulated time)."""
 
 
@@ -67,8 +67,8 @@ def run_arena(
     run_dir: str | Path,
     *,
     resume: bool = False,
-    live_url: str | None = None,
-    progress: ProgressCallback | None = None,
+    viewer_url: str | None = None,
+    progress: CensusProgressCallback | None = None,
     until_s: float | None = None,
 ) -> ArenaSummary:
     """Run (or resume) the arena of ``config`` in ``run_dir`` (see the module doc).
@@ -87,7 +87,7 @@ def run_arena(
             raise StoreError(f"{path}: a new arena run needs a config")
         store = ArenaStore.create(path, arena_config_to_toml(config))
     try:
-        recording = _open_recording(path, config, live_url, resume)
+        recording = _open_recording(path, config, viewer_url, resume)
         observer = _Observer(recording, progress, end_time_s(config))
         with threadpool_limits(limits=1):  # one core: BLAS threads only slow small products
             arena = (Arena.resume(store, observer=observer, config=config) if resume
@@ -136,9 +136,9 @@ def with_arena_learner_options(config: ArenaConfig) -> ArenaConfig:
     return replace(config, infancy=replace(infancy, options=options))
 
 
-def _open_recording(path: Path, config: ArenaConfig, live_url: str | None,
+def _open_recording(path: Path, config: ArenaConfig, viewer_url: str | None,
                     resume: bool) -> ArenaRecording | None:
-    if not config.recording.rrd and live_url is None:
+    if not config.recording.rrd and viewer_url is None:
         return None
     name = RRD_NAME
     if resume:
@@ -147,14 +147,14 @@ def _open_recording(path: Path, config: ArenaConfig, live_url: str | None,
             part += 1
         name = f"arena-resume-{part}.rrd"
     file = path / name if config.recording.rrd else None
-    return ArenaRecording.open(file, config, live_url=live_url,
+    return ArenaRecording.open(file, config, viewer_url=viewer_url,
                                sample_hz=config.recording.sample_hz)
 
 
 class _Observer:
     """The recording (if any) plus the progress callback, as one observer."""
 
-    def __init__(self, recording: ArenaRecording | None, progress: ProgressCallback | None,
+    def __init__(self, recording: ArenaRecording | None, progress: CensusProgressCallback | None,
                  end_s: float):
         self.recording = recording
         self.progress = progress
@@ -177,4 +177,11 @@ class _Observer:
             self.progress(row, self.end_s)
 
 
-__all__ = ["RRD_NAME", "ArenaSummary", "end_time_s", "run_arena", "with_arena_learner_options"]
+__all__ = [
+    "RRD_NAME",
+    "ArenaSummary",
+    "CensusProgressCallback",
+    "end_time_s",
+    "run_arena",
+    "with_arena_learner_options",
+]

@@ -20,18 +20,19 @@ from __future__ import annotations
 import dataclasses
 import os
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import Executor
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager
-from dataclasses import dataclass
+from contextlib import AbstractContextManager, contextmanager, nullcontext
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
 from ecosystem.experiment.config import ConfigError, EvolveConfig
-from ecosystem.experiment.store import IndividualRow, RunStore
-from ecosystem.life.population import GenerationCallback, RunProgressCallback
+from ecosystem.experiment.store import GenerationRow, IndividualRow, RunStore
+from ecosystem.life.population import RunProgressCallback
+from ecosystem.runs.viewer import Viewer, ViewerRequest
 from genome.errors import TolError
 
 if TYPE_CHECKING:
@@ -67,66 +68,147 @@ class EvolutionRun:
             return run_summary(store)
 
 
+class RunReporter:
+    """What :func:`run_evolution` tells its caller as a run starts, in this order; every method
+    here does nothing (a caller overrides those it shows, and may raise to refuse the run)."""
+
+    def checked(self, config: EvolveConfig) -> None:
+        """The run's config, checked whole; nothing has started yet."""
+
+    def viewer_opened(self, viewer: Viewer) -> None:
+        """The viewer the recording streams to answers; the executor starts next."""
+
+    def opened(self, directory: Path) -> None:
+        """``directory`` holds the run (created, or opened to resume); evolution starts next."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunRequest:
+    """A run to make or resume in ``directory``, and what watches it (see :func:`run_evolution`
+    for the fields)."""
+
+    config: ConfigSource | None
+    directory: Path
+    overrides: Mapping[str, Any] = field(default_factory=dict)
+    resume: bool = False
+    source: str | None = None
+    progress: RunProgressCallback | None = None
+    viewer: ViewerRequest | None = None
+    reporter: RunReporter = field(default_factory=RunReporter)
+    recording_lock: AbstractContextManager[Any] = field(default_factory=nullcontext)
+    """Held while the recording writes (runs in threads of one process share one)."""
+
+
+ExecutionOpener = Callable[[EvolveConfig], AbstractContextManager[Executor | None]]
+"""The executor a run's lives go to, for the run's config, open for the block."""
+
+
 def run_evolution(
     config: ConfigSource | None,
     run_dir: str | os.PathLike[str],
     *,
-    executor: Executor | None = None,
+    overrides: Mapping[str, Any] | None = None,
     resume: bool = False,
+    executor: Executor | None = None,
     progress: RunProgressCallback | None = None,
+    viewer: ViewerRequest | None = None,
+    reporter: RunReporter | None = None,
+    source: str | None = None,
 ) -> EvolutionRun:
     """Run the population of ``config`` in the new directory ``run_dir``; the finished run.
 
-    ``config`` is an :class:`~ecosystem.experiment.config.EvolveConfig` or a TOML file. With
-    ``resume=True``, ``run_dir`` is an interrupted run and it goes on where it stopped (a kill
-    at any moment loses at most the infancies' last ``execution.infancy_checkpoint_every``
-    evaluations); ``config`` may then be None (the stored one) or must be the same experiment
-    (its ``[execution]`` and ``[recording]`` may differ). ``executor`` runs the lives (it stays
+    ``config`` is an :class:`~ecosystem.experiment.config.EvolveConfig` or a TOML file, with
+    the dotted keys of ``overrides`` set (``{"experiment.seed": 3}``); ``source`` is what its
+    errors name (default: the file, or "config object"). With ``resume=True``, ``run_dir`` is
+    an interrupted run and it goes on where it stopped (a kill at any moment loses at most the
+    infancies' last ``execution.infancy_checkpoint_every`` evaluations); ``config`` may then be
+    None (the stored one, ``overrides`` set on it) or must be the same experiment (its
+    ``[execution]`` and ``[recording]`` may differ). ``executor`` runs the lives (it stays
     open: the caller owns it); None makes the one of ``config.execution`` for the run.
-    ``progress`` is called after every birth. Errors are :class:`genome.errors.TolError`s
-    (:class:`ConfigError`, :class:`~ecosystem.experiment.store.StoreError`, ...) and a refused
-    run leaves ``run_dir`` as it was.
+    ``progress`` is called after every birth; ``viewer`` is a Rerun viewer the recording
+    streams to as well; ``reporter`` is told as the run starts. Errors are
+    :class:`genome.errors.TolError`s (:class:`ConfigError`,
+    :class:`~ecosystem.experiment.store.StoreError`, ...) and a refused run leaves ``run_dir``
+    as it was.
     """
     _refuse_inside_a_starting_worker()
-    directory = Path(run_dir)
-    if resume:
-        store = RunStore.open(directory, writer=True)
+    request = RunRequest(config=config, directory=Path(run_dir), overrides=overrides or {},
+                         resume=resume, source=source, progress=progress, viewer=viewer,
+                         reporter=reporter or RunReporter())
+    return run_requested(request, lambda checked: _executor_of(checked, executor))
+
+
+def run_requested(request: RunRequest, execution: ExecutionOpener) -> EvolutionRun:
+    """The run flow behind :func:`run_evolution` and the sweeps: check the config and the
+    directory (a resumed run is opened for writing first: locked, checked whole), open the
+    viewer and the executor, create the run (once the executor is up, so a bad executor leaves
+    no run behind), evolve with the recording growing by each stored generation, close."""
+    requested = None
+    if request.config is not None:
+        requested = requested_config(request.config, request.overrides, request.source)
+    if request.resume:
+        store = RunStore.open(request.directory, writer=True)
         try:
-            checked = _resumed_config(store, config)
+            config = resumed_run_config(store, requested, request.overrides)
+            request.reporter.checked(config)
         except BaseException:
             store.close()
             raise
-        return _run(store, checked, executor, progress)
-    checked = checked_config(config)
+        return _run(store, config, request, execution)
+    config = _new_run_config(requested, request)
+    request.reporter.checked(config)
+    return _run(request.directory, config, request, execution)
+
+
+def _new_run_config(requested: EvolveConfig | None, request: RunRequest) -> EvolveConfig:
+    """The config of a new run, its components checked, and its directory checked to be free."""
+    from ecosystem.experiment.config import check_components
     from ecosystem.experiment.store import check_new_run_directory
 
-    check_new_run_directory(directory)
-    return _run(directory, checked, executor, progress)
+    if requested is None:
+        raise ConfigError("run_evolution: a new run needs a config (None only with resume=True)")
+    check_components(requested, _source_of(request.config, request.source))
+    check_new_run_directory(request.directory)
+    return requested
 
 
-def checked_config(config: ConfigSource | None) -> EvolveConfig:
-    """``config`` loaded (a path) and checked whole, with the learners' tuned options merged in
-    (as a run stores them); ConfigError naming the key."""
-    from ecosystem.experiment.config import check_components, load_config, validate
+def requested_config(config: ConfigSource, overrides: Mapping[str, Any] | None = None,
+                     source: str | None = None) -> EvolveConfig:
+    """``config`` (loaded when a path) with the dotted keys of ``overrides`` set, validated,
+    with the learners' tuned options merged in (as a run stores them); ConfigError naming the
+    key."""
+    from ecosystem.experiment.config import load_config, validate, with_overrides
     from ecosystem.life.learner_setup import with_learner_options
 
-    if config is None:
-        raise ConfigError("run_evolution: a new run needs a config (None only with resume=True)")
-    source = "config object"
+    named = _source_of(config, source)
     if not isinstance(config, EvolveConfig):
-        source = os.fspath(config)
-        config = load_config(source)
-    validate(config, source)
-    check_components(config, source)
+        config = load_config(os.fspath(config))
+    if overrides:
+        config = with_overrides(config, overrides)
+    validate(config, named)
     return with_learner_options(config)
 
 
-def _resumed_config(store: RunStore, config: ConfigSource | None) -> EvolveConfig:
-    """The stored config, with the runtime sections of ``config`` (None: as stored)."""
+def _source_of(config: ConfigSource | None, source: str | None) -> str:
+    """What errors in ``config`` name: ``source``, else its file, else "config object"."""
+    if source is not None:
+        return source
+    if config is None or isinstance(config, EvolveConfig):
+        return "config object"
+    return os.fspath(config)
+
+
+def resumed_run_config(store: RunStore, requested: EvolveConfig | None,
+                       overrides: Mapping[str, Any]) -> EvolveConfig:
+    """The config a resumed run goes on with: the stored one, with the runtime sections of
+    ``requested`` (None: the stored one with ``overrides`` set); ConfigError naming the keys
+    if that is another experiment."""
     stored = stored_config(store)
-    if config is None:
-        return stored
-    return resumed_config(stored, checked_config(config), store.directory)
+    if requested is None:
+        if not overrides:
+            return stored
+        requested = requested_config(stored, overrides)
+    return resumed_config(stored, requested, store.directory)
 
 
 def stored_config(store: RunStore) -> EvolveConfig:
@@ -155,69 +237,25 @@ def resumed_config(stored: EvolveConfig, requested: EvolveConfig, directory: Pat
     )
 
 
-def evolve_stored_run(
-    config: EvolveConfig,
-    store: RunStore,
-    executor: Executor | None,
-    *,
-    progress: RunProgressCallback | None = None,
-    on_generation: GenerationCallback | None = None,
-) -> list[IndividualRow]:
-    """The population of ``config`` evolved (or resumed) in ``store`` with the project's
-    breeder and lives (:func:`ecosystem.life.population.evolve`); the final population."""
-    from ecosystem.life.individual import live
-    from ecosystem.life.population import evolve
-    from ecosystem.life.reproduction import Breeder
-
-    return evolve(config, store, conceiver=Breeder(config=config), live=live, executor=executor,
-                  progress=progress, on_generation=on_generation)
-
-
-def growing_recording(store: RunStore, config: EvolveConfig, executor: Executor | None,
-                      live_url: str | None = None) -> RunRecording | None:
-    """The run recording that grows with every stored generation (None when ``recording.rrd``
-    is off), caught up with what the store holds (a resumed run records what a kill left
-    unrecorded; :mod:`ecosystem.runs.run_recording`); ``live_url`` also streams it."""
-    if not config.recording.rrd:
-        return None
-    from ecosystem.runs.run_recording import RunRecording
-
-    recording = RunRecording(store, config, live_url=live_url, executor=executor)
-    recording.catch_up()
-    return recording
-
-
-def _run(
-    target: RunStore | Path,
-    config: EvolveConfig,
-    executor: Executor | None,
-    progress: RunProgressCallback | None,
-) -> EvolutionRun:
-    """Open the executor, create the run (``target`` a new directory) or take the opened one,
-    evolve, recording each generation as it is stored; the store is closed whatever happens."""
+def _run(target: RunStore | Path, config: EvolveConfig, request: RunRequest,
+         execution: ExecutionOpener) -> EvolutionRun:
+    """Open the viewer and the executor, create the run (``target`` a new directory) or take
+    the opened one, evolve; the store is closed whatever happens."""
     from ecosystem.experiment.config import config_to_toml
     from ecosystem.life.population import best_of
 
     store = target if isinstance(target, RunStore) else None
     try:
-        with _executor_of(config, executor) as running:
+        with _viewer_of(request, config) as viewer_url, execution(config) as running:
             if store is None:
                 assert isinstance(target, Path)
                 store = RunStore.create(target, config_toml=config_to_toml(config))
             else:
                 store.write_config_copy()  # in case a kill came between the database and copy
-            recording = growing_recording(store, config, running)
-            try:
-                final = evolve_stored_run(config, store, running, progress=progress,
-                                          on_generation=None if recording is None
-                                          else recording.generation_stored)
-            except BrokenProcessPool as error:  # only a caller's pool: ours retries
-                raise EvolutionError(
-                    f"the worker processes of the executor passed died ({error}); a pool that "
-                    "re-imports the main script in its workers cannot run a script without "
-                    "`if __name__ == \"__main__\":` (ecosystem.runs.executors.make_executor "
-                    "can); the run can be resumed"
-                ) from None
+            request.reporter.opened(request.directory)
+            with request.recording_lock:
+                recording = growing_recording(store, config, running, viewer_url)
+            final = _evolve(config, store, running, request, recording)
     finally:
         if store is not None:
             store.close()
@@ -225,6 +263,63 @@ def _run(
                         final_population=tuple(sorted(final, key=lambda row: row.id)),
                         best=best_of(final),
                         recording=None if recording is None else recording.path)
+
+
+@contextmanager
+def _viewer_of(request: RunRequest, config: EvolveConfig) -> Iterator[str | None]:
+    """The URL of the viewer ``request`` asks for, open for the block (None: no viewer);
+    ViewerError when the run writes no recording to stream."""
+    if request.viewer is None:
+        yield None
+        return
+    from ecosystem.runs.viewer import ViewerError, open_viewer
+
+    if not config.recording.rrd:
+        raise ViewerError("a viewer shows the run recording, which this run turns off "
+                          "(recording.rrd = false)")
+    with open_viewer(request.viewer) as viewer:
+        request.reporter.viewer_opened(viewer)
+        yield viewer.url
+
+
+def growing_recording(store: RunStore, config: EvolveConfig, executor: Executor | None,
+                      viewer_url: str | None = None) -> RunRecording | None:
+    """The run recording that grows with every stored generation (None when ``recording.rrd``
+    is off), caught up with what the store holds (a resumed run records what a kill left
+    unrecorded; :mod:`ecosystem.runs.run_recording`); ``viewer_url`` also streams it."""
+    if not config.recording.rrd:
+        return None
+    from ecosystem.runs.run_recording import RunRecording
+
+    recording = RunRecording(store, config, viewer_url=viewer_url, executor=executor)
+    recording.catch_up()
+    return recording
+
+
+def _evolve(config: EvolveConfig, store: RunStore, executor: Executor | None,
+            request: RunRequest, recording: RunRecording | None) -> list[IndividualRow]:
+    """The population of ``config`` evolved (or resumed) in ``store`` with the project's
+    breeder and lives (:func:`ecosystem.life.population.evolve`); the final population."""
+    from ecosystem.life.individual import live
+    from ecosystem.life.population import evolve
+    from ecosystem.life.reproduction import Breeder
+
+    def generation_stored(row: GenerationRow) -> None:
+        assert recording is not None
+        with request.recording_lock:
+            recording.generation_stored(row)
+
+    try:
+        return evolve(config, store, conceiver=Breeder(config=config), live=live,
+                      executor=executor, progress=request.progress,
+                      on_generation=None if recording is None else generation_stored)
+    except BrokenProcessPool as error:  # only a caller's pool: ours retries
+        raise EvolutionError(
+            f"the worker processes of the executor passed died ({error}); a pool that "
+            "re-imports the main script in its workers cannot run a script without "
+            "`if __name__ == \"__main__\":` (ecosystem.runs.executors.make_executor "
+            "can); the run can be resumed"
+        ) from None
 
 
 @contextmanager
@@ -263,10 +358,14 @@ __all__ = [
     "ConfigSource",
     "EvolutionError",
     "EvolutionRun",
-    "checked_config",
-    "evolve_stored_run",
+    "ExecutionOpener",
+    "RunReporter",
+    "RunRequest",
     "growing_recording",
+    "requested_config",
     "resumed_config",
+    "resumed_run_config",
     "run_evolution",
+    "run_requested",
     "stored_config",
 ]

@@ -23,7 +23,7 @@ timeline (seconds since the start of the episode, after settling):
 Every file opens in a layout (a blueprint, :mod:`ecosystem.runs.blueprints`): with
 ``episode_layout`` (the default) the first episode recorded sends the episode layout for its
 prefix; a caller with its own layout passes ``episode_layout=False`` and calls
-:meth:`RerunRecorder.send_blueprint`. ``live_url`` streams the same data to a running viewer
+:meth:`RerunRecorder.send_blueprint`. ``viewer_url`` streams the same data to a running viewer
 (``rerun+http://HOST:PORT/proxy``) while the file is written.
 
 Learning (``tol learn``), run recordings (:mod:`ecosystem.runs.run_recording`) and the studies
@@ -68,7 +68,7 @@ class RerunRecorder:
     """Writes one ``.rrd`` file through a private ``rr.RecordingStream``.
 
     ``prefix`` is where :meth:`record_episode` puts episodes (override per call); ``genome_text``
-    is logged with every episode when given; ``live_url``: also stream to that viewer;
+    is logged with every episode when given; ``viewer_url``: also stream to that viewer;
     ``episode_layout``: send the episode blueprint with the first episode. Use as a context
     manager or call :meth:`close` (which writes the file's footer).
     """
@@ -81,21 +81,21 @@ class RerunRecorder:
         recording_id: str | None = None,
         prefix: str = "episode",
         genome_text: str | None = None,
-        live_url: str | None = None,
+        viewer_url: str | None = None,
         episode_layout: bool = True,
     ):
         self.path = Path(path)
         self.prefix = prefix
         self.genome_text = genome_text
-        self.live_url = live_url
+        self.viewer_url = viewer_url
         self.stream = rr.RecordingStream(application_id, recording_id=recording_id)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         sinks: list[Any] = [rr.FileSink(self.path)]
-        if live_url is not None:
-            sinks.append(rr.GrpcSink(live_url))
+        if viewer_url is not None:
+            sinks.append(rr.GrpcSink(viewer_url))
         self.stream.set_sinks(*sinks)
         self._layout_pending = episode_layout
-        self.live_failed = False
+        self.viewer_failed = False
         """Whether the live viewer could not be reached when the file was closed."""
         self._closed = False
 
@@ -268,10 +268,10 @@ class RerunRecorder:
         try:
             self.stream.flush(timeout_sec=10.0)
         except RuntimeError as error:  # the gRPC sink; the file sink is flushed before it
-            if self.live_url is None:
+            if self.viewer_url is None:
                 raise
-            self.live_failed = True
-            log.warning("live viewer at %s: %s", self.live_url, error)
+            self.viewer_failed = True
+            log.warning("live viewer at %s: %s", self.viewer_url, error)
         self.stream.disconnect()
 
     def __enter__(self) -> RerunRecorder:

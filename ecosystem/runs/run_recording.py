@@ -126,12 +126,12 @@ def settled_state(store: RunStore, path: Path, recording_id: str = "") -> Record
 
 
 class RunRecording:
-    """Appends each stored generation to ``RUN/run.rrd`` (module doc); ``live_url``: stream the
+    """Appends each stored generation to ``RUN/run.rrd`` (module doc); ``viewer_url``: stream the
     same to that viewer; ``executor``: where the episodes are re-simulated (in parallel)."""
 
-    def __init__(self, store: RunStore, config: EvolveConfig, *, live_url: str | None = None,
+    def __init__(self, store: RunStore, config: EvolveConfig, *, viewer_url: str | None = None,
                  executor: Executor | None = None):
-        self.store, self.config, self.live_url = store, config, live_url
+        self.store, self.config, self.viewer_url = store, config, viewer_url
         self.executor = executor
         self.path = store.directory / RRD_NAME
         self.state = settled_state(
@@ -146,13 +146,13 @@ class RunRecording:
     def catch_up(self) -> None:
         """Send a live viewer what ``run.rrd`` holds already (a resumed run), then record the
         stored generations that it does not hold yet."""
-        if self.live_url is not None and self.state.generations > 0:
-            from ecosystem.runs.live import send_recording
+        if self.viewer_url is not None and self.state.generations > 0:
+            from ecosystem.runs.viewer import send_recording
 
-            if not send_recording(self.live_url, self.path, recording_id=self.recording_id):
+            if not send_recording(self.viewer_url, self.path, recording_id=self.recording_id):
                 log.warning("live viewer at %s does not answer; recording to the file only",
-                            self.live_url)
-                self.live_url = None
+                            self.viewer_url)
+                self.viewer_url = None
         for row in self.store.generations():
             self.generation_stored(row)
 
@@ -188,7 +188,7 @@ class RunRecording:
         born = [r for r in rows if r.generation == generation.generation]
         recorded: list[int] = []
         tabs = list(self.state.tabs)
-        with RerunRecorder(segment, recording_id=self.recording_id, live_url=self.live_url,
+        with RerunRecorder(segment, recording_id=self.recording_id, viewer_url=self.viewer_url,
                            episode_layout=False) as recorder:
             if self.state.generations == 0:
                 log_view_coordinates(recorder)
@@ -208,8 +208,8 @@ class RunRecording:
             if tabs != list(self.state.tabs):
                 recorder.send_blueprint(run_blueprint(
                     [(individual_prefix(i), title, joints) for i, title, joints in tabs]))
-        if self.live_url is not None and recorder.live_failed:
-            self.live_url = None  # reported once; the file goes on without the viewer
+        if self.viewer_url is not None and recorder.viewer_failed:
+            self.viewer_url = None  # reported once; the file goes on without the viewer
         return replace(self.state, generations=generation.generation + 1,
                        ids=(*self.state.ids, *recorded), tabs=tuple(tabs))
 

@@ -27,13 +27,14 @@ import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ThreadPoolExecutor, as_completed
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
 from ecosystem.experiment.arena_config import ArenaConfig
 from ecosystem.experiment.config import EvolveConfig
-from ecosystem.experiment.store import DB_NAME, GenerationRow, RunStore
+from ecosystem.experiment.store import DB_NAME
 from ecosystem.runs.sweep_plan import MANIFEST_NAME, SweepError, SweepPlan, SweepRun, continued
 
 RunState = Literal["new", "partial", "done"]
@@ -202,75 +203,27 @@ def final_generation(config: EvolveConfig) -> int:
 
 def _evolve_run(plan: SweepPlan, run: SweepRun, path: Path, executor: Executor | None,
                 stop: threading.Event, recording: threading.Lock) -> RunOutcome:
-    """One evolution run, created, resumed or found finished (in a thread of this process);
-    its ``run.rrd`` grows with every stored generation, as ``tol evolve``'s does (one
-    recording writes at a time: ``recording``)."""
+    """One evolution run, created or resumed (a finished one replays what it stored and adds
+    nothing) by the flow of ``tol evolve`` (:func:`ecosystem.runs.evolution.run_requested`),
+    in a thread of this process; its lives go to the shared ``executor`` and one recording
+    writes at a time (``recording``)."""
+    from ecosystem.life.population import RunProgress
+    from ecosystem.runs.evolution import RunRequest, run_requested
+
     if stop.is_set():
         raise _Stopped
     started = time.perf_counter()
     config = evolve_run_config(plan, run, f"{path}")
     state = evolve_run_state(path, config)
-    store = _open_store(path, config, state)
-    try:
-        on_generation = _growing_recording(store, config, executor, recording)
-        if state != "done":
-            _evolve_store(config, store, executor, stop, on_generation)
-    finally:
-        store.close()
-    return _finished(run, path, state, started)
-
-
-def _growing_recording(store: RunStore, config: EvolveConfig, executor: Executor | None,
-                       lock: threading.Lock) -> Callable[[GenerationRow], None] | None:
-    """The run recording's per-generation hook, caught up with what the store holds (None when
-    ``recording.rrd`` is off)."""
-    from ecosystem.runs.evolution import growing_recording
-
-    with lock:
-        growing = growing_recording(store, config, executor)
-    if growing is None:
-        return None
-    recording = growing
-
-    def generation_stored(row: GenerationRow) -> None:
-        with lock:
-            recording.generation_stored(row)
-
-    return generation_stored
-
-
-def _open_store(path: Path, config: EvolveConfig, state: RunState) -> RunStore:
-    """The run's store for writing: created (``new``) or opened, its experiment checked to be
-    the run's (SweepError naming the keys that differ)."""
-    from ecosystem.experiment.config import config_to_toml, identity_differences
-    from ecosystem.runs.evolution import stored_config
-
-    if state == "new":
-        return RunStore.create(path, config_toml=config_to_toml(config))
-    store = RunStore.open(path, writer=True)
-    try:
-        stored = stored_config(store)
-        changed = identity_differences(stored, config)
-        if changed:
-            raise SweepError(f"{path}: the run holds another experiment: {'; '.join(changed)}")
-        store.write_config_copy()
-    except BaseException:
-        store.close()
-        raise
-    return store
-
-
-def _evolve_store(config: EvolveConfig, store: RunStore, executor: Executor | None,
-                  stop: threading.Event,
-                  on_generation: Callable[[GenerationRow], None] | None) -> None:
-    from ecosystem.life.population import RunProgress
-    from ecosystem.runs.evolution import evolve_stored_run
 
     def check_stop(_: RunProgress) -> None:
         if stop.is_set():
             raise _Stopped
 
-    evolve_stored_run(config, store, executor, progress=check_stop, on_generation=on_generation)
+    request = RunRequest(config=config, directory=path, resume=state != "new",
+                         source=str(path), progress=check_stop, recording_lock=recording)
+    run_requested(request, lambda _: nullcontext(executor))
+    return _finished(run, path, state, started)
 
 
 def _finished(run: SweepRun, path: Path, state: RunState, started: float) -> RunOutcome:

@@ -252,10 +252,10 @@ def test_served_viewer_answers_over_http() -> None:
     import urllib.request
     from urllib.parse import quote
 
-    from ecosystem.runs.live import LiveViewer
+    from ecosystem.runs.viewer import Viewer
 
     web_port = free_port()
-    viewer = LiveViewer.serve(grpc_port=free_port(), web_port=web_port)
+    viewer = Viewer.serve(grpc_port=free_port(), web_port=web_port)
     try:
         with urllib.request.urlopen(f"http://127.0.0.1:{web_port}/", timeout=10) as answer:
             assert answer.status == 200

@@ -10,10 +10,11 @@ from types import SimpleNamespace
 
 import pytest
 
-from ecosystem.cli.evolve import requested_config, resumed_config
+from ecosystem.cli.evolve import cli_overrides
 from ecosystem.cli.main import build_parser
 from ecosystem.experiment.config import ConfigError, EvolveConfig, config_to_toml
 from ecosystem.life.learner_setup import learner_options
+from ecosystem.runs.evolution import requested_config, resumed_run_config
 
 DEFAULT = Path(__file__).resolve().parents[2] / "experiments" / "default.toml"
 
@@ -23,29 +24,41 @@ def arguments(*argv: str) -> argparse.Namespace:
 
 
 def stored_run(config: EvolveConfig) -> SimpleNamespace:
-    """What :func:`resumed_config` reads of a store: its config text and directory."""
+    """What :func:`resumed_run_config` reads of a store: its config text and directory."""
     return SimpleNamespace(config_toml=config_to_toml(config), directory=Path("run"))
 
 
+def requested(*argv: str) -> EvolveConfig:
+    """The config ``tol evolve ARGV`` asks for a new run."""
+    args = arguments(*argv)
+    return requested_config(args.config or EvolveConfig(), cli_overrides(args))
+
+
+def resumed(store: SimpleNamespace, *argv: str) -> EvolveConfig:
+    """The config ``tol evolve ARGV --resume`` goes on with in ``store``."""
+    args = arguments(*argv, "--resume")
+    given = None if args.config is None else requested_config(args.config, cli_overrides(args))
+    return resumed_run_config(store, given, cli_overrides(args))  # type: ignore[arg-type]
+
+
 def test_a_new_run_records_the_tuned_options() -> None:
-    config = requested_config(arguments("--set", "infancy.learner=power-es"))
+    config = requested("--set", "infancy.learner=power-es")
     assert config.infancy.options == learner_options("power-es", "cpg")
     assert config.infancy.options  # power-es has tuned options for cpg brains
 
 
 @pytest.mark.parametrize("stored_with_tuned", [True, False])
 def test_resuming_with_the_same_experiment_is_accepted(stored_with_tuned: bool) -> None:
-    requested = requested_config(arguments())
-    stored = requested if stored_with_tuned else EvolveConfig()  # a run stored before the rule
-    for argv in ([], [str(DEFAULT)], ["--set", f"infancy.options={_inline(requested)}"]):
-        resumed = resumed_config(stored_run(stored), arguments(*argv, "--resume"))
-        assert resumed.infancy == requested.infancy
+    new = requested()
+    stored = new if stored_with_tuned else EvolveConfig()  # a run stored before the rule
+    for argv in ([], [str(DEFAULT)], ["--set", f"infancy.options={_inline(new)}"]):
+        assert resumed(stored_run(stored), *argv).infancy == new.infancy
 
 
 def test_resuming_with_other_learner_options_is_refused() -> None:
-    stored = stored_run(requested_config(arguments()))
+    stored = stored_run(requested())
     with pytest.raises(ConfigError, match=r"infancy\.options \(run has"):
-        resumed_config(stored, arguments("--resume", "--set", "infancy.options={sigma = 0.3}"))
+        resumed(stored, "--set", "infancy.options={sigma = 0.3}")
 
 
 def _inline(config: EvolveConfig) -> str:

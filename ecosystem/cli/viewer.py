@@ -1,4 +1,4 @@
-"""The live-viewer options that ``tol evolve`` and ``tol arena`` share.
+"""The viewer options that ``tol evolve`` and ``tol arena`` share.
 
     --connect [URL]   stream to a running Rerun viewer (default rerun+http://127.0.0.1:9876/proxy)
     --serve           serve a viewer from the run: gRPC on --grpc-port, web page on --web-port
@@ -13,16 +13,18 @@ from contextlib import contextmanager
 
 from ecosystem.cli.arguments import port
 from ecosystem.cli.errors import UserError
-from ecosystem.runs.live import (
+from ecosystem.runs.viewer import (
     DEFAULT_GRPC_PORT,
     DEFAULT_URL,
     DEFAULT_WEB_PORT,
-    LiveViewer,
+    Viewer,
+    ViewerRequest,
     check_viewer_answers,
+    open_viewer,
 )
 
 
-def add_live_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
+def add_viewer_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
     """``--connect [URL]``, ``--serve``, ``--grpc-port``, ``--web-port``; ``recording`` names
     the file that is written as well (for the help)."""
     parser.add_argument("--connect", nargs="?", const=DEFAULT_URL, default=None, metavar="URL",
@@ -37,39 +39,51 @@ def add_live_arguments(parser: argparse.ArgumentParser, recording: str) -> None:
                         help=f"port of the served web viewer (--serve; {DEFAULT_WEB_PORT})")
 
 
-def check_live_arguments(args: argparse.Namespace) -> None:
-    """UserError for options that contradict each other, LiveViewerError for a ``--connect``
-    URL where no viewer answers: before anything starts."""
+def requested_viewer(args: argparse.Namespace) -> ViewerRequest | None:
+    """The viewer the options ask for (None without them). UserError for options that
+    contradict each other, ViewerError for a ``--connect`` URL where no viewer answers: before
+    anything starts."""
     if args.connect is not None and args.serve:
         raise UserError("--connect and --serve exclude each other: give one")
     if args.connect is not None:
         check_viewer_answers(args.connect)
+        return ViewerRequest(connect_url=args.connect)
+    if args.serve:
+        return ViewerRequest(grpc_port=args.grpc_port, web_port=args.web_port)
+    return None
 
 
-def check_live_recording(args: argparse.Namespace, recording_on: bool) -> None:
-    """UserError for a live view of a run that does not record (``recording_on`` False)."""
-    if (args.connect is not None or args.serve) and not recording_on:
+def check_viewer_recording(request: ViewerRequest | None, recording_on: bool) -> None:
+    """UserError for a viewer of a run that does not record (``recording_on`` False)."""
+    if request is not None and not recording_on:
         raise UserError("--connect/--serve stream the recording, which this run turns off "
                         "(recording.rrd = false)")
 
 
-@contextmanager
-def live_viewer(args: argparse.Namespace) -> Iterator[LiveViewer | None]:
-    """The viewer the options ask for (None without them), checked to answer; the address to
-    open is printed on stderr for ``--serve``. A served viewer stops when the block ends."""
-    if args.connect is not None:
-        yield LiveViewer.connect(args.connect)
+def print_served_address(viewer: Viewer) -> None:
+    """The address to open a served viewer at, on stderr (nothing for a connected one)."""
+    if not viewer.served:
         return
-    if not args.serve:
+    print(f"live viewer: open {viewer.web_url}", file=sys.stderr, flush=True)
+    print(f"  or run: rerun --connect {viewer.url}", file=sys.stderr, flush=True)
+
+
+@contextmanager
+def opened_viewer(request: ViewerRequest | None) -> Iterator[Viewer | None]:
+    """The viewer of ``request`` (None without one), its address printed when it is served; a
+    served viewer stops when the block ends."""
+    if request is None:
         yield None
         return
-    viewer = LiveViewer.serve(args.grpc_port, args.web_port)
-    try:
-        print(f"live viewer: open {viewer.web_url}", file=sys.stderr, flush=True)
-        print(f"  or run: rerun --connect {viewer.url}", file=sys.stderr, flush=True)
+    with open_viewer(request) as viewer:
+        print_served_address(viewer)
         yield viewer
-    finally:
-        viewer.close()
 
 
-__all__ = ["add_live_arguments", "check_live_arguments", "check_live_recording", "live_viewer"]
+__all__ = [
+    "add_viewer_arguments",
+    "check_viewer_recording",
+    "opened_viewer",
+    "print_served_address",
+    "requested_viewer",
+]

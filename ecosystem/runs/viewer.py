@@ -1,5 +1,6 @@
-"""A live Rerun viewer for a run: one the user started (``--connect URL``) or one the run serves
-itself (``--serve``: a gRPC server in the run's process, and a web viewer page that opens it).
+"""The Rerun viewer a run streams its recording to as it goes: one the user started (``--connect
+URL``) or one the run serves itself (``--serve``: a gRPC server in the run's process, and a web
+viewer page that opens it).
 
 Recordings reach the viewer through a gRPC sink on the viewer's URL
 (``rerun+http://HOST:PORT/proxy``); a served viewer keeps what it was sent (up to
@@ -9,6 +10,8 @@ Recordings reach the viewer through a gRPC sink on the viewer's URL
 from __future__ import annotations
 
 import socket
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -26,33 +29,33 @@ DEFAULT_WEB_PORT = 9090
 CONNECT_TIMEOUT_S = 2.0
 
 
-class LiveViewerError(TolError):
+class ViewerError(TolError):
     """No viewer answers at the URL given, or the server cannot start."""
 
 
 def viewer_address(url: str) -> tuple[str, int]:
-    """(host, port) of a viewer URL; LiveViewerError if it is not ``rerun+http://HOST:PORT/...``."""
+    """(host, port) of a viewer URL; ViewerError if it is not ``rerun+http://HOST:PORT/...``."""
     parsed = urlparse(url)
     if parsed.scheme not in ("rerun+http", "rerun+https", "rerun") or not parsed.hostname:
-        raise LiveViewerError(f"--connect {url}: not a Rerun viewer URL "
+        raise ViewerError(f"--connect {url}: not a Rerun viewer URL "
                               f"(like {DEFAULT_URL})")
     try:
         port = parsed.port
     except ValueError:
         port = None
     if port is None:
-        raise LiveViewerError(f"--connect {url}: the URL names no port (like {DEFAULT_URL})")
+        raise ViewerError(f"--connect {url}: the URL names no port (like {DEFAULT_URL})")
     return parsed.hostname, port
 
 
 def check_viewer_answers(url: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
-    """LiveViewerError unless something accepts connections at the viewer URL's address."""
+    """ViewerError unless something accepts connections at the viewer URL's address."""
     host, port = viewer_address(url)
     try:
         with socket.create_connection((host, port), timeout=timeout_s):
             pass
     except OSError as error:
-        raise LiveViewerError(
+        raise ViewerError(
             f"--connect {url}: no Rerun viewer answers there ({error}); start one with "
             "`rerun` (or `rerun --serve-web`) or use --serve"
         ) from None
@@ -78,7 +81,7 @@ def send_recording(url: str, path: Path, *, recording_id: str) -> bool:
 
 
 @dataclass
-class LiveViewer:
+class Viewer:
     """The viewer a run streams to: ``url`` for gRPC sinks, ``web_url`` to open in a browser
     (served viewers only). Close it at the end of the run (a served viewer stops then)."""
 
@@ -87,14 +90,14 @@ class LiveViewer:
     _server: rr.RecordingStream | None = None
 
     @classmethod
-    def connect(cls, url: str) -> LiveViewer:
+    def connect(cls, url: str) -> Viewer:
         """A viewer that already runs at ``url`` (checked to answer)."""
         check_viewer_answers(url)
         return cls(url=url)
 
     @classmethod
     def serve(cls, grpc_port: int = DEFAULT_GRPC_PORT, web_port: int | None = DEFAULT_WEB_PORT
-              ) -> LiveViewer:
+              ) -> Viewer:
         """Serve a viewer from this process: gRPC on ``grpc_port`` and (unless ``web_port`` is
         None) the web viewer on ``web_port``, both on all interfaces of this machine."""
         import rerun as rr
@@ -110,10 +113,15 @@ class LiveViewer:
                 web_url = f"http://127.0.0.1:{web_port}/?url={quote(url, safe='')}"
         except (RuntimeError, OSError) as error:
             server.disconnect()
-            raise LiveViewerError(
+            raise ViewerError(
                 f"--serve: cannot serve a viewer on port {grpc_port} / {web_port}: {error}"
             ) from None
         return cls(url=url, web_url=web_url, _server=server)
+
+    @property
+    def served(self) -> bool:
+        """Whether this process serves the viewer (:meth:`serve`)."""
+        return self._server is not None
 
     def close(self) -> None:
         if self._server is not None:
@@ -121,13 +129,39 @@ class LiveViewer:
             self._server = None
 
 
+@dataclass(frozen=True, kw_only=True)
+class ViewerRequest:
+    """The viewer a run asks for: the one running at ``connect_url``, or (None) one served from
+    the run's process on ``grpc_port`` and ``web_port`` (None: no web page)."""
+
+    connect_url: str | None = None
+    grpc_port: int = DEFAULT_GRPC_PORT
+    web_port: int | None = DEFAULT_WEB_PORT
+
+
+@contextmanager
+def open_viewer(request: ViewerRequest) -> Iterator[Viewer]:
+    """The viewer of ``request``, checked to answer (ViewerError); a served one stops when the
+    block ends."""
+    if request.connect_url is not None:
+        viewer = Viewer.connect(request.connect_url)
+    else:
+        viewer = Viewer.serve(request.grpc_port, request.web_port)
+    try:
+        yield viewer
+    finally:
+        viewer.close()
+
+
 __all__ = [
     "DEFAULT_GRPC_PORT",
     "DEFAULT_URL",
     "DEFAULT_WEB_PORT",
-    "LiveViewer",
-    "LiveViewerError",
+    "Viewer",
+    "ViewerError",
+    "ViewerRequest",
     "check_viewer_answers",
+    "open_viewer",
     "send_recording",
     "viewer_address",
 ]
