@@ -190,7 +190,7 @@ def walking_ga(seeds: list[int], generations: int) -> dict[str, Any]:
 def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
     from bodies.library import reference_plan
     from brains.automaton import discretization
-    from ecosystem.cli.hexapod import _cubic_slope
+    from ecosystem.studies.hexapod.experiments import cubic_slope
     from ecosystem.studies.hexapod.gait_plot import plot_gait_diagrams, plot_odometer
     from ecosystem.studies.hexapod.walking import (
         COOP_Q_START,
@@ -208,7 +208,7 @@ def coop_q(seeds: list[int], episodes: int) -> dict[str, Any]:
     rows = []
     for r in runs:
         odometer = r.odometer_m
-        slope = _cubic_slope(np.arange(1, len(odometer) + 1), odometer)
+        slope = cubic_slope(np.arange(1, len(odometer) + 1), odometer)
         curves.append((r.seed, odometer, slope, r.explore))
         last = min(300, len(odometer) - 1)
         rows.append({

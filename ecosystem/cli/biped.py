@@ -24,19 +24,22 @@ from ecosystem.cli.errors import UserError
 from ecosystem.cli.progress import StderrProgress
 from ecosystem.cli.workload import announce_work
 
-EPISODE_S = 10.0
-
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
+    from ecosystem.studies.biped.experiments import LearningBudget
+
+    budget = LearningBudget()
     sub = parser.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT")
     pattern = sub.add_parser("pattern", help="walk one pattern for one evaluation")
     pattern.add_argument("--pattern", default="hand-tuned",
                          help="hand-tuned (Table II), paper-learned, or a JSON file of the factors")
     learn = sub.add_parser("learn", help="surrogate framework vs hill climbing (Figs. 4, 6)")
-    learn.add_argument("--seeds", type=positive_int, default=5, help="hill-climbing seeds (5)")
-    learn.add_argument("--budget", type=positive_int, default=200,
-                       help="hill-climbing evaluations per run (200)")
-    learn.add_argument("--first-seed", type=seed, default=0, help="first seed (0)")
+    learn.add_argument("--seeds", type=positive_int, default=budget.seeds,
+                       help=f"hill-climbing seeds ({budget.seeds})")
+    learn.add_argument("--budget", type=positive_int, default=budget.hillclimb_evaluations,
+                       help=f"hill-climbing evaluations per run ({budget.hillclimb_evaluations})")
+    learn.add_argument("--first-seed", type=seed, default=budget.first_seed,
+                       help=f"first seed ({budget.first_seed})")
     for p in (pattern, learn):
         p.add_argument("--json", action="store_true", help="print one JSON object")
 
@@ -77,12 +80,12 @@ def read_pattern(path: Path, brain: Any) -> Any:
 
 
 def _learn(args: argparse.Namespace) -> dict[str, Any]:
-    from ecosystem.studies.biped.experiments import LearningBudget, compare_learners
+    from ecosystem.studies.biped.experiments import EPISODE, LearningBudget, compare_learners
 
     budget = LearningBudget(seeds=args.seeds, hillclimb_evaluations=args.budget,
                             first_seed=args.first_seed)
     episodes = budget.surrogate_evaluations + 2 * budget.seeds * budget.hillclimb_evaluations
-    announce_work("biped", episodes=episodes, episode_s=EPISODE_S)
+    announce_work("biped", episodes=episodes, episode_s=EPISODE.seconds)
     # an estimate (hill climbs stop early, a learner's last batch may overrun its budget, Table
     # II adds three): the bar never passes it before the end, and is completed there
     total = episodes + 3

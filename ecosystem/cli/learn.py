@@ -49,6 +49,7 @@ if TYPE_CHECKING:
     from ecosystem.life.learner_setup import InfancySetup
     from ecosystem.life.learning import LearningResult
     from ecosystem.sim.episode import EpisodeSettings
+    from ecosystem.studies.hexapod.experiments import WalkingGaSettings
 
 DEFAULT_BRAIN = "cpg"
 DEFAULT_LEARNER = "cmaes"
@@ -103,9 +104,7 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.runs.executors import open_executor
 
     if args.brain == "ca":  # the hexapod's automata learn by their own study's loops
-        from ecosystem.cli.hexapod import learn_command
-
-        return learn_command(args, parse_options(args.option))
+        return _learn_hexapod_table(args, parse_options(args.option))
     check_budget(args.evaluations)
     if args.rrd is not None:
         writable_output(args.rrd, "--rrd")
@@ -134,6 +133,48 @@ def run(args: argparse.Namespace) -> int:
         except (OSError, RuntimeError) as error:
             raise UserError(f"--rrd {args.rrd}: cannot write the recording ({error})") from None
     return 0
+
+
+def _learn_hexapod_table(args: argparse.Namespace, options: dict[str, Any]) -> int:
+    """``--brain ca``: the walking GA or cooperative Q-learning of paper 002
+    (:mod:`ecosystem.studies.hexapod.experiments`), with the learner options of ``--option``."""
+    from ecosystem.cli.hexapod import coop_q, print_report, walking_ga
+    from ecosystem.studies.hexapod.experiments import COOP_Q_EPISODES
+
+    if args.body != "hexapod":
+        raise UserError(f"brain 'ca' drives the hexapod, not {args.body!r}")
+    if args.learner not in ("ga", "coop-q"):
+        raise UserError(f"brain 'ca' learns with ga or coop-q, not {args.learner!r}")
+    if args.rrd is not None:
+        writable_output(args.rrd, "--rrd")
+    if args.learner == "ga":
+        report = walking_ga(args.seed, walking_ga_settings(options), workers=args.workers,
+                            executor=args.executor, scheduler=args.scheduler, rrd=args.rrd)
+    else:
+        episodes = int(options.pop("episodes", COOP_Q_EPISODES))
+        report = coop_q(args.seed, episodes=episodes, learner_options=options, rrd=args.rrd)
+    print_report(report, as_json=args.json)
+    return 0
+
+
+def walking_ga_settings(options: dict[str, Any]) -> WalkingGaSettings:
+    """The walking GA's settings from ``--option`` values (the study's defaults for the others);
+    UserError naming an option it does not take."""
+    from dataclasses import fields
+
+    from ecosystem.studies.hexapod.experiments import WalkingGaSettings
+
+    names = [field.name for field in fields(WalkingGaSettings)]
+    unknown = sorted(set(options) - set(names))
+    if unknown:
+        raise UserError(f"--option {unknown[0]}: brain 'ca' with ga takes {', '.join(names)}")
+    defaults = WalkingGaSettings()
+    return WalkingGaSettings(
+        generations=int(options.get("generations", defaults.generations)),
+        population=int(options.get("population", defaults.population)),
+        keep=options.get("keep", defaults.keep),
+        mutation_rate=options.get("mutation_rate", defaults.mutation_rate),
+    )
 
 
 def _learning_setup(args: argparse.Namespace) -> tuple[BodyPlan, InfancySetup, EpisodeSettings]:

@@ -39,25 +39,33 @@ from ecosystem.cli.workload import announce_work
 
 
 def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
+    from ecosystem.studies.locokit.experiments import EXTREMES_SPSA, TRIALS, GaitBudget
+    from ecosystem.studies.locokit.legs import DEFAULT_LEG_SPSA
+    from ecosystem.studies.locokit.robot import DEFAULT_GAIT_SETTINGS
+
+    budget, spsa_a = GaitBudget(), DEFAULT_GAIT_SETTINGS.spsa_a
     sub = parser.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT")
     learn = sub.add_parser("learn", help="online gait learning vs the trot (Table 1)")
-    learn.add_argument("--trials", type=positive_int, default=5, help="learning trials (5)")
+    learn.add_argument("--trials", type=positive_int, default=TRIALS,
+                       help=f"learning trials ({TRIALS})")
     failure = sub.add_parser("failure", help="actuator failures (sec. 6.2)")
-    failure.add_argument("--trials", type=positive_int, default=5,
-                         help="robot lives per failure (5)")
+    failure.add_argument("--trials", type=positive_int, default=TRIALS,
+                         help=f"robot lives per failure ({TRIALS})")
     failure.add_argument("--which", choices=("hind-leg", "knees", "both"), default="both",
                          help="which actuators stop (both: one run each)")
-    failure.add_argument("--failure-iterations", type=positive_int, default=50,
-                         help="SPSA iterations after the failure (50)")
+    failure.add_argument("--failure-iterations", type=positive_int,
+                         default=budget.failure_iterations,
+                         help=f"SPSA iterations after the failure ({budget.failure_iterations})")
     legs = sub.add_parser("legs", help="leg-design optimization (sec. 6.3)")
     legs.add_argument("--narrow", action="store_true",
                       help="add sec. 6.4's narrow legal reachable space to the constraints")
     extremes = sub.add_parser("leg-extremes", help="A_max, S_max, L_min of eq. 8")
     for name, p in (("learn", learn), ("failure", failure), ("legs", legs)):
-        p.add_argument("--iterations", type=positive_int, default=100,
-                       help="SPSA iterations of online learning (100, two 7.14 s windows each)")
-        p.add_argument("--playback-windows", type=positive_int, default=6,
-                       help="reward windows of a playback (6)")
+        p.add_argument("--iterations", type=positive_int, default=budget.iterations,
+                       help=f"SPSA iterations of online learning ({budget.iterations}, two "
+                       f"{DEFAULT_GAIT_SETTINGS.window_s:.2f} s windows each)")
+        p.add_argument("--playback-windows", type=positive_int, default=budget.playback_windows,
+                       help=f"reward windows of a playback ({budget.playback_windows})")
         p.add_argument("--rrd", default=None, metavar="OUT",
                        help=f"write a Rerun recording of the robot's life ({name})")
         p.add_argument("--workers", metavar="K", type=worker_count, default=None,
@@ -65,24 +73,25 @@ def add_arguments(command: str, parser: argparse.ArgumentParser) -> None:
         p.add_argument("--boom", action="store_true",
                        help="mount the robot on the paper's boom (665 g lift, no sideways "
                             "motion or yaw, radius 1.5 m)")
-        p.add_argument("--spsa-a", type=positive_float, default=0.0006, metavar="A",
-                       help="SPSA gain a in unit-box coordinates (0.0006; the paper's 0.0015)")
+        p.add_argument("--spsa-a", type=positive_float, default=spsa_a, metavar="A",
+                       help=f"SPSA gain a in unit-box coordinates ({spsa_a:g}; the paper's "
+                       "0.0015)")
     for p in (legs, extremes):
         p.add_argument("--leg-iterations", type=positive_int, default=None,
-                       help="SPSA iterations on the leg lengths (legs 200, extremes 100)")
+                       help="SPSA iterations on the leg lengths (legs "
+                       f"{DEFAULT_LEG_SPSA.iterations}, extremes {EXTREMES_SPSA.iterations})")
     for p in (learn, failure, legs, extremes):
         p.add_argument("--seed", type=seed, default=0, help="random seed (0)")
         p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-WINDOW_S = 7.14
-"""The reward window of the gait experiments (s), for the work estimate."""
-
-
 def run(args: argparse.Namespace) -> int:
+    from ecosystem.studies.locokit.robot import DEFAULT_GAIT_SETTINGS
+
     if getattr(args, "rrd", None):
         writable_output(Path(args.rrd), "--rrd")
-    announce_work("locokit", episodes=_windows(args), episode_s=WINDOW_S, settle_s=0.0)
+    announce_work("locokit", episodes=_windows(args), episode_s=DEFAULT_GAIT_SETTINGS.window_s,
+                  settle_s=0.0)
     result = _experiment(args)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -105,17 +114,19 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
     from bodies.locokit import quadruped_plan
     from ecosystem.runs.executors import open_executor
     from ecosystem.studies.locokit import experiments as lk
-    from ecosystem.studies.locokit.legs import LegSpsaSettings
+    from ecosystem.studies.locokit.legs import DEFAULT_LEG_SPSA, LegSpsaSettings
     from ecosystem.studies.locokit.robot import GaitSettings, on_boom
 
     with _StepsBar(args.experiment) as bar:
         if args.experiment == "leg-extremes":
-            settings = LegSpsaSettings(iterations=args.leg_iterations or 100)
+            settings = LegSpsaSettings(iterations=args.leg_iterations
+                                       or lk.EXTREMES_SPSA.iterations)
             return lk.leg_extremes_experiment(seed=args.seed, settings=settings,
                                               progress=bar.update)
         budget = lk.GaitBudget(
             iterations=args.iterations, playback_windows=args.playback_windows,
-            failure_iterations=getattr(args, "failure_iterations", 50),
+            failure_iterations=getattr(args, "failure_iterations",
+                                       lk.GaitBudget().failure_iterations),
         )
         gait = GaitSettings(spsa_a=args.spsa_a)
         if args.boom:
@@ -130,7 +141,7 @@ def _experiment(args: argparse.Namespace) -> dict[str, Any]:
                 return lk.failure_experiment(
                     quadruped_plan(), which, trials=args.trials, seed=args.seed, budget=budget,
                     settings=gait, rrd_path=args.rrd, executor=executor, progress=bar.update)
-            legs = LegSpsaSettings(iterations=args.leg_iterations or 200)
+            legs = LegSpsaSettings(iterations=args.leg_iterations or DEFAULT_LEG_SPSA.iterations)
             return lk.legs_experiment(seed=args.seed, settings=legs, gait_budget=budget,
                                       gait=gait, rrd_path=args.rrd, narrow=args.narrow,
                                       executor=executor, progress=bar.update)

@@ -72,3 +72,24 @@ def test_ga_options_out_of_range_exit_2_before_any_trial(capsys):
                        "--workers", "1")
     assert code == 2 and "keep must be in [2, population], got 15" in err
     assert err.count("\n") == 1  # the one line, no progress bar before it
+
+
+def test_learn_ga_with_options_is_the_study_ga_with_those_settings(capsys):
+    ga = ["--workers", "1", "--seed", "3", "--json"]
+    code, out, _ = run(capsys, "learn", "hexapod", "--brain", "ca", "--learner", "ga",
+                       "--option", "generations=2", "--option", "population=4",
+                       "--option", "keep=2", "--option", "mutation_rate=0.2", *ga)
+    learned = json.loads(out)
+    assert code == 0 and learned["evaluations"] == 4 + 2  # all four, then two children
+    from ecosystem.studies.hexapod.experiments import WalkingGaSettings, walking_ga_experiment
+
+    direct = walking_ga_experiment(3, WalkingGaSettings(generations=2, population=4, keep=2,
+                                                        mutation_rate=0.2))
+    assert {**learned, "wall_s": 0} == {**direct, "wall_s": 0}
+
+
+def test_learn_ga_refuses_an_option_it_does_not_take(capsys):
+    code, _, err = run(capsys, "learn", "hexapod", "--brain", "ca", "--learner", "ga",
+                       "--option", "gamma=0.5")
+    assert code == 2 and err.count("\n") == 1
+    assert "--option gamma: brain 'ca' with ga takes generations, population, keep" in err

@@ -65,6 +65,17 @@ def test_run_directory_holds_config_database_and_recording(reference_run: Path) 
     assert all(len(i[8]) == 2 for i in individuals if i[9] == "ok")  # a curve of 2 evaluations
 
 
+def test_the_python_api_stores_the_run_tol_evolve_stores(reference_run: Path, tiny_config: Path,
+                                                          tmp_path: Path) -> None:
+    from ecosystem import run_evolution
+
+    finished = run_evolution(tiny_config, tmp_path / "api")
+    assert essence(finished.directory) == essence(reference_run)
+    with RunStore.open(finished.directory) as api, RunStore.open(reference_run) as command:
+        assert api.config_toml == command.config_toml
+    assert finished.recording == tmp_path / "api" / "run.rrd" and finished.recording.is_file()
+
+
 def test_sigkill_mid_generation_then_resume_equals_uninterrupted(
     reference_run: Path, tiny_config: Path, tmp_path: Path
 ) -> None:

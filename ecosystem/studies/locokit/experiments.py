@@ -41,6 +41,9 @@ from ecosystem.studies.locokit.robot import (
     spsa_for,
 )
 
+TRIALS = 5
+"""Robot lives (seeds) of a learning or failure experiment."""
+
 
 @dataclass(frozen=True, kw_only=True)
 class GaitBudget:
@@ -129,7 +132,7 @@ FIXED_GAITS: dict[str, tuple[float, ...]] = {
 
 
 def learning_experiment(
-    plan: BodyPlan, *, trials: int = 5, seed: int = 0, budget: GaitBudget = GaitBudget(),
+    plan: BodyPlan, *, trials: int = TRIALS, seed: int = 0, budget: GaitBudget = GaitBudget(),
     settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
     executor: Executor | None = None, progress: Progress | None = None,
 ) -> dict[str, Any]:
@@ -235,7 +238,7 @@ FAILURE_COLUMNS: tuple[str, ...] = (
 
 
 def failure_experiment(
-    plan: BodyPlan, failures: tuple[str, ...] = tuple(FAILURES), *, trials: int = 5,
+    plan: BodyPlan, failures: tuple[str, ...] = tuple(FAILURES), *, trials: int = TRIALS,
     seed: int = 0, budget: GaitBudget = GaitBudget(),
     settings: GaitSettings = DEFAULT_GAIT_SETTINGS, rrd_path: str | None = None,
     executor: Executor | None = None, progress: Progress | None = None,
@@ -387,6 +390,7 @@ __all__ = [
     "FAILURES",
     "FAILURE_COLUMNS",
     "FIXED_GAITS",
+    "TRIALS",
     "GaitBudget",
     "failure_experiment",
     "failure_trial",
