@@ -2,7 +2,7 @@
 
 :class:`ArenaRecording` implements the arena's observer
 (:class:`ecosystem.life.arena.engine.ArenaObserver`) through its own ``rr.RecordingStream``, with
-a file sink and, optionally, a live viewer (a gRPC sink) at the same time. Layout, on the
+a file sink and, optionally, a Rerun viewer (a gRPC sink) at the same time. Layout, on the
 ``sim_time`` timeline (simulated seconds since the run began):
 
 * ``arena``: z-up view coordinates; ``arena/floor`` and ``arena/walls``: the floor inside the walls
@@ -223,7 +223,7 @@ def _pose_update(kind: str, centres: np.ndarray, quats: np.ndarray) -> Any:
 
 
 class ArenaRecording:
-    """Records an arena run to ``path`` (and a live viewer); an ArenaObserver (module doc).
+    """Records an arena run to ``path`` (and a viewer); an ArenaObserver (module doc).
 
     Open with :meth:`open`; call :meth:`close` at the end (or use as a context manager).
     """
@@ -327,7 +327,7 @@ class ArenaRecording:
     # ------------------------------------------------------------------ lifetime
 
     def flush(self) -> None:
-        """Hand everything logged so far to the sinks (the file at least; a live viewer that
+        """Hand everything logged so far to the sinks (the file at least; a viewer that
         cannot be reached is reported once in the log and otherwise ignored)."""
         self._last_flush = time.monotonic()
         try:

@@ -96,7 +96,7 @@ class RerunRecorder:
         self.stream.set_sinks(*sinks)
         self._layout_pending = episode_layout
         self.viewer_failed = False
-        """Whether the live viewer could not be reached when the file was closed."""
+        """Whether the viewer could not be reached when the file was closed."""
         self._closed = False
 
     # ------------------------------------------------------------------ general API
@@ -128,7 +128,7 @@ class RerunRecorder:
         self.stream.log(entity, rr.TextDocument(text, media_type=media_type), static=True)
 
     def send_blueprint(self, blueprint: rrb.Blueprint) -> None:
-        """Make ``blueprint`` the layout the file (and a live viewer) opens in."""
+        """Make ``blueprint`` the layout the file (and a viewer) opens in."""
         self.stream.send_blueprint(blueprint, make_active=True, make_default=True)
 
     # ------------------------------------------------------------------ episodes
@@ -260,7 +260,7 @@ class RerunRecorder:
     # ------------------------------------------------------------------ lifetime
 
     def close(self) -> None:
-        """Flush, write the file's footer and close; safe to call twice. A live viewer that
+        """Flush, write the file's footer and close; safe to call twice. A viewer that
         cannot be reached does not stop the file (it is reported once in the log)."""
         if self._closed:
             return

@@ -29,7 +29,7 @@ written after the rename, and ``recording_pending`` (the state after the rename)
 before it. On opening, a pending state whose ``.next`` file is still there is completed (that
 file was whole before the pending state was written); one without it was renamed already. So
 ``run.rrd`` verifies after a kill at any moment, holds every generation up to the last one
-recorded, and a resumed run appends the generations after it, none twice. With a live viewer
+recorded, and a resumed run appends the generations after it, none twice. With a viewer
 each segment is also streamed to it.
 """
 
@@ -144,7 +144,7 @@ class RunRecording:
         return self.state.recording_id
 
     def catch_up(self) -> None:
-        """Send a live viewer what ``run.rrd`` holds already (a resumed run), then record the
+        """Send the viewer what ``run.rrd`` holds already (a resumed run), then record the
         stored generations that it does not hold yet."""
         if self.viewer_url is not None and self.state.generations > 0:
             from ecosystem.runs.viewer import send_recording

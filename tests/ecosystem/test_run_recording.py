@@ -1,5 +1,5 @@
 """The run recording grows as generations are stored: valid after a kill at any moment, resumed
-without duplicates, every individual under ``individuals/<id>``, streamed to a live viewer,
+without duplicates, every individual under ``individuals/<id>``, streamed to a viewer,
 replays of a generation in one file, MP4 videos of an episode."""
 
 from __future__ import annotations
