@@ -24,7 +24,7 @@ from typing import Any
 
 from ecosystem.cli.arguments import seed
 from ecosystem.cli.errors import UserError
-from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.progress import FirstEventProgress, StderrProgress
 from ecosystem.cli.viewer import add_viewer_arguments, opened_viewer, requested_viewer
 from ecosystem.experiment.arena_config import ArenaConfig
 
@@ -92,28 +92,16 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-class _ArenaProgress:
+class _ArenaProgress(FirstEventProgress):
     """Simulated time as the bar; population and births as fields."""
 
-    def __init__(self) -> None:
-        self.bar: StderrProgress | None = None
-
-    def __enter__(self) -> _ArenaProgress:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.bar is not None:
-            self.bar.__exit__(*exc)
-
     def census(self, row: Any, end_s: float) -> None:
-        if self.bar is None:
-            self.bar = StderrProgress(
-                int(end_s), head="arena t={task.fields[t]} pop {task.fields[pop]} "
-                "births {task.fields[births]}", count_label="s", t="0", pop="-", births="0")
-            self.bar.__enter__()
+        bar = self.bar(lambda: StderrProgress(
+            int(end_s), head="arena t={task.fields[t]} pop {task.fields[pop]} "
+            "births {task.fields[births]}", count_label="s", t="0", pop="-", births="0"))
         best = "-" if row.best_fitness != row.best_fitness else f"{row.best_fitness:.2f}"
-        self.bar.show(min(int(row.time_s), int(end_s)), t=f"{row.time_s:.0f}",
-                      pop=str(row.population), births=str(row.births), best=best)
+        bar.show(min(int(row.time_s), int(end_s)), t=f"{row.time_s:.0f}",
+                 pop=str(row.population), births=str(row.births), best=best)
 
 
 __all__ = ["add_arguments", "requested_config", "run"]

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ecosystem.cli.arguments import seed, worker_count
-from ecosystem.cli.progress import StderrProgress
+from ecosystem.cli.progress import FirstEventProgress, StderrProgress
 from ecosystem.cli.viewer import (
     add_viewer_arguments,
     check_viewer_recording,
@@ -148,32 +148,18 @@ def _print_outcome(directory: Path, finished: EvolutionRun) -> None:
     print(f"report: tol report {directory}")
 
 
-class _RunProgressBar:
-    """Generation, births, best fitness and ETA of a run, on stderr from its first birth event
-    (nothing is shown for a run refused before it evolves)."""
-
-    def __init__(self) -> None:
-        self.bar: StderrProgress | None = None
-
-    def __enter__(self) -> _RunProgressBar:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.bar is not None:
-            self.bar.__exit__(*exc)
+class _RunProgressBar(FirstEventProgress):
+    """Generation, births, best fitness and ETA of a run."""
 
     def update(self, event: RunProgress) -> None:
-        if self.bar is None:
-            self.bar = StderrProgress(event.births_total, head="generation "
-                                      "{task.fields[generation]}", count_label="births",
-                                      generation=0)
-            self.bar.__enter__()
+        bar = self.bar(lambda: StderrProgress(
+            event.births_total, head="generation {task.fields[generation]}",
+            count_label="births", generation=0))
         best = "-" if event.best_fitness == float("-inf") else f"{event.best_fitness:.3f}"
         if event.births_done == event.resumed and event.resumed:
             # births found in the store: start the bar there, out of the speed estimate (ETA)
-            self.bar.progress.reset(self.bar.task, total=event.births_total,
-                                    completed=event.resumed)
-        self.bar.show(event.births_done, generation=event.generation, best=best)
+            bar.progress.reset(bar.task, total=event.births_total, completed=event.resumed)
+        bar.show(event.births_done, generation=event.generation, best=best)
 
 
 __all__ = ["add_arguments", "cli_overrides", "default_run_directory", "run"]

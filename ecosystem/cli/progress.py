@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from typing import Any, Self
 
 
@@ -47,3 +48,26 @@ class StderrProgress:
 
     def show(self, completed: int, **fields: Any) -> None:
         self.progress.update(self.task, completed=completed, **fields)
+
+
+class FirstEventProgress:
+    """A :class:`StderrProgress` made at the first event, when its total is known: nothing is
+    shown for work refused before it starts. Use it as a context manager; subclasses call
+    :meth:`bar` from their event handlers."""
+
+    def __init__(self) -> None:
+        self._bar: StderrProgress | None = None
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._bar is not None:
+            self._bar.__exit__(*exc)
+
+    def bar(self, make: Callable[[], StderrProgress]) -> StderrProgress:
+        """The bar, made by ``make`` (and started) the first time."""
+        if self._bar is None:
+            self._bar = make()
+            self._bar.__enter__()
+        return self._bar
