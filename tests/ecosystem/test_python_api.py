@@ -15,7 +15,8 @@ import pytest
 import ecosystem
 from ecosystem.experiment.config import ConfigError, EvolveConfig, with_overrides
 from ecosystem.experiment.store import RunStore, StoreError
-from ecosystem.runs.evolution import run_evolution
+from ecosystem.runs.evolution import RunReporter, run_evolution
+from ecosystem.runs.viewer import ViewerError, ViewerRequest
 
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "python_api.md"
@@ -112,6 +113,27 @@ def test_bad_input_is_refused_before_anything_is_written(tmp_path: Path) -> None
     assert not (tmp_path / "never").exists()
     with pytest.raises(ConfigError, match="a new run needs a config"):
         run_evolution(None, tmp_path / "never")
+    with pytest.raises(ViewerError, match=r"turns off \(recording\.rrd = false\)"):
+        run_evolution(SMALL, tmp_path / "never", viewer=ViewerRequest(web_port=None))
+    assert not (tmp_path / "never").exists()
+
+
+def test_overrides_set_keys_of_the_config_and_the_reporter_hears_the_start(
+        tmp_path: Path) -> None:
+    heard: list[str] = []
+
+    class Listener(RunReporter):
+        def checked(self, config: EvolveConfig) -> None:
+            heard.append(f"checked seed {config.experiment.seed}")
+
+        def opened(self, directory: Path) -> None:
+            heard.append(f"opened {directory.name}")
+
+    run = run_evolution(SMALL, tmp_path / "seeded", overrides={"experiment.seed": 4},
+                        reporter=Listener(), progress=lambda _: heard.append("birth"))
+    assert run.config.experiment.seed == 4
+    assert heard[:3] == ["checked seed 4", "opened seeded", "birth"]
+    assert heard.count("birth") == 1 + 4  # at the start, then after each of the four births
 
 
 def test_version_comes_from_the_package_metadata() -> None:
