@@ -128,9 +128,9 @@ class _TrialsBar(StderrProgress):
 
 
 def walking_ga(seed: int, settings: WalkingGaSettings, *, workers: int | None,
-               executor: str = "local", scheduler: str | None = None,
+               executor_kind: str = "local", scheduler: str | None = None,
                rrd: Path | None = None) -> dict[str, Any]:
-    """The walking GA on the executor asked for (``executor``, ``workers``, ``scheduler``, as
+    """The walking GA on the executor asked for (``executor_kind``, ``workers``, ``scheduler``, as
     :func:`~ecosystem.runs.executors.open_executor` takes them), with the work note and a
     progress bar of its trials; bad settings fail before any executor starts."""
     from ecosystem.runs.executors import open_executor
@@ -147,7 +147,7 @@ def walking_ga(seed: int, settings: WalkingGaSettings, *, workers: int | None,
     announce_work("hexapod ga", episodes=walking_ga_trials(settings.generations,
                                                            settings.population, settings.keep),
                   episode_s=walk.steps * walk.automaton_period_s, settle_s=walk.settle_s)
-    with open_executor(executor, workers=workers, scheduler=scheduler) as opened, \
+    with open_executor(executor_kind, workers=workers, scheduler=scheduler) as opened, \
             _TrialsBar() as bar:
         return walking_ga_experiment(seed, settings, executor=opened, progress=bar.update,
                                      rrd_path=rrd)

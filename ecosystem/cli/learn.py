@@ -149,7 +149,8 @@ def _learn_hexapod_table(args: argparse.Namespace, options: dict[str, Any]) -> i
         writable_output(args.rrd, "--rrd")
     if args.learner == "ga":
         report = walking_ga(args.seed, walking_ga_settings(options), workers=args.workers,
-                            executor=args.executor, scheduler=args.scheduler, rrd=args.rrd)
+                            executor_kind=args.executor, scheduler=args.scheduler,
+                            rrd=args.rrd)
     else:
         episodes = int(options.pop("episodes", COOP_Q_EPISODES))
         report = coop_q(args.seed, episodes=episodes, learner_options=options, rrd=args.rrd)
