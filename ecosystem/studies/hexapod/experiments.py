@@ -26,7 +26,7 @@ import numpy as np
 from ecosystem.studies.hexapod.automaton import AutomatonSettings, GenerationCallback
 
 if TYPE_CHECKING:  # the simulation loads when an experiment runs, not with the defaults
-    from ecosystem.life.online import LivedWindow
+    from ecosystem.life.persistent_life import LivedWindow
     from ecosystem.studies.hexapod.walking import WalkingGaProgress
 
 COOP_Q_EPISODES = 300
