@@ -8,7 +8,7 @@ world. An :class:`OnlineLearner` lives through one continuing world instead, win
 * the loop runs that window and hands back what it earned, :meth:`~OnlineLearner.observe`;
 * :attr:`~OnlineLearner.done` says when the learner's budget is spent.
 
-The learner never sees the world: the driving loop (:mod:`ecosystem.life.online`) does.
+The learner never sees the world: the driving loop (:mod:`ecosystem.life.persistent_life`) does.
 Examples: :class:`learners.coop_q.CoopQLearner` (cooperative Q-learning, paper 002: a window is
 one automaton step, the reward its forward progress) and ``ecosystem.life.windows.WindowLearning``
 (any ask/tell learner switched window by window in a robot that keeps walking: SPSA on the
