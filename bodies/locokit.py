@@ -81,7 +81,7 @@ def quadruped_plan(design: QuadrupedDesign = QuadrupedDesign()) -> BodyPlan:
     (``ecosystem.studies.locokit.GaitSettings.loop_erp``; Bullet's default of 0.2 lets
     a knee open by up to 5 cm when a foot strikes). With 0.8 the two copies of a knee stay
     within 8 mm of each other (typically 1 mm) over 10 s of trotting
-    (``tests/ecosystem/test_locokit_life.py``).
+    (``tests/ecosystem/studies/test_locokit_life.py``).
     """
     base = _body_link(design)
     links: list[Link] = [base]

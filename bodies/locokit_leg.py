@@ -128,7 +128,7 @@ class LegFitnessWeights:
     leg topology and :class:`LegLimits`: three 100-iteration SPSA runs from the manual leg, one
     per term (``tol locokit leg-extremes --seed 0``, about 1.5 min). The defaults are that
     command's result rounded to mm^2 and 0.1 mm; a slow test in
-    ``tests/ecosystem/test_locokit_life.py`` reruns it and fails when they drift apart.
+    ``tests/ecosystem/studies/test_locokit_life.py`` reruns it and fails when they drift apart.
     """
 
     alpha: float = 0.6

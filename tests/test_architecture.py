@@ -217,6 +217,14 @@ def test_every_ecosystem_folder_is_a_known_layer() -> None:
     assert files == {"__init__"}, f"ecosystem/ holds modules outside its layers: {sorted(files)}"
 
 
+def test_ecosystem_tests_live_in_the_folder_of_their_layer() -> None:
+    tests = ROOT / "tests" / "ecosystem"
+    loose = sorted(p.name for p in tests.glob("test_*.py"))
+    folders = {p.name for p in tests.iterdir() if p.is_dir() and p.name != "__pycache__"}
+    assert not loose, f"tests/ecosystem/ holds tests outside a layer folder: {loose}"
+    assert folders == set(LAYERS), f"layers {LAYERS}, test folders {sorted(folders)}"
+
+
 TOP_LEVEL_IMPORTS = {
     "__future__", "__future__.annotations", "typing", "typing.TYPE_CHECKING", "typing.Any",
     "importlib.metadata", "importlib.metadata.PackageNotFoundError", "importlib.metadata.version",

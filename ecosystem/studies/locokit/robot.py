@@ -105,7 +105,7 @@ class GaitSettings:
       ``setPhysicsEngineParameter(erp=...)`` on the robot's world after building; per-constraint
       ``changeConstraint(erp=...)`` has no effect on multibody point-to-point constraints).
       Bullet's default (0.2) lets a knee drift apart by up to 5 cm when a foot strikes; with 0.8
-      the knees stay within about 4 mm over minutes of walking (``tests/ecosystem``).
+      the knees stay within about 4 mm over minutes of walking (``tests/ecosystem/studies``).
     """
 
     omega_hz: float = 0.7

@@ -116,7 +116,7 @@ def test_kill_9_at_any_moment_then_resume_loses_and_duplicates_nothing(tmp_path:
     command = [sys.executable, "-m", "ecosystem.cli.main", "arena", str(toml), "--run",
                str(tmp_path / "killed")]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                               cwd=Path(__file__).resolve().parents[2])
+                               cwd=Path(__file__).resolve().parents[3])
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:  # kill after the second checkpoint, mid-way
         if (tmp_path / "killed" / "arena.sqlite").exists():  # complete once it exists
@@ -130,7 +130,7 @@ def test_kill_9_at_any_moment_then_resume_loses_and_duplicates_nothing(tmp_path:
     before, _, _ = _stored(tmp_path / "killed")
     resumed = subprocess.run([*command[:4], "--run", str(tmp_path / "killed"), "--resume"],
                              capture_output=True, text=True,
-                             cwd=Path(__file__).resolve().parents[2])
+                             cwd=Path(__file__).resolve().parents[3])
     assert resumed.returncode == 0, resumed.stderr
     after = _stored(tmp_path / "killed")
     assert after == _stored(tmp_path / "whole")

@@ -111,7 +111,7 @@ def test_an_infancys_episodes_share_one_world_closed_at_its_end(  # type: ignore
     that each open a world of their own (every episode resets the shared one)."""
     import ecosystem.life.batch_evaluator as batch_evaluator
     from ecosystem.life.evaluation import EvaluationTask, evaluate
-    from tests.ecosystem.test_evaluation import counted_worlds
+    from tests.ecosystem.life.test_evaluation import counted_worlds
 
     opened = counted_worlds(monkeypatch, batch_evaluator)
     episode = EpisodeSettings(seconds=0.5)

@@ -173,7 +173,7 @@ def test_kill_9_during_commits_never_loses_or_duplicates_a_row(tmp_path: Path) -
     counts = []
     for kill in range(4):
         process = subprocess.Popen([sys.executable, "-c", WRITER, str(directory), here],
-                                   cwd=Path(__file__).resolve().parents[2])
+                                   cwd=Path(__file__).resolve().parents[3])
         deadline = time.monotonic() + 60
         while _count(directory) < 10 * (kill + 1) and time.monotonic() < deadline:
             assert process.poll() is None, "the writer stopped by itself"

@@ -17,7 +17,7 @@ from ecosystem.experiment.config import (
 from ecosystem.experiment.typed_toml import ConfigError, parse_assignment
 from tests.ecosystem.tiny_evolve import tiny_evolve_toml
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 
 def test_builtin_defaults_are_experiments_default_toml() -> None:

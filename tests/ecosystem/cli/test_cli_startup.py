@@ -120,5 +120,5 @@ def test_the_tol_script_runs_the_entry_point() -> None:
     import tomllib
     from pathlib import Path
 
-    project = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())
+    project = tomllib.loads((Path(__file__).parents[3] / "pyproject.toml").read_text())
     assert project["project"]["scripts"]["tol"] == "ecosystem.cli.main:entry"

@@ -20,7 +20,7 @@ from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.runs.evolution import RunReporter, run_evolution
 from ecosystem.runs.viewer import ViewerError, ViewerRequest
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 DOC = ROOT / "docs" / "python_api.md"
 SMALL = with_overrides(EvolveConfig(), {
     "experiment.name": "api", "population.mu": 2, "population.offspring": 2,

@@ -248,7 +248,7 @@ def test_a_guarded_script_runs_its_own_function_on_the_pool(tmp_path) -> None:
         "    with make_executor('local', workers=2) as executor:\n"
         "        print(sum(executor.map(square, range(5))))\n"
     )
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     env = {**os.environ, "PYTHONPATH": f"{root}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
                           env=env, timeout=120, check=False)

@@ -23,7 +23,7 @@ from ecosystem.life.population import evolve
 from ecosystem.life.reproduction import Breeder
 from genome.cppn_body import CppnBodyGenome
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 LEARNERS = {"cppn-cpg": "neat", "cppn-spline": "neat", "hyperneat": "neat"}
 
 

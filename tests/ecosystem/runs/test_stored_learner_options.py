@@ -17,7 +17,7 @@ from ecosystem.experiment.typed_toml import ConfigError
 from ecosystem.life.learner_setup import learner_options
 from ecosystem.runs.evolution import requested_config, resumed_run_config
 
-DEFAULT = Path(__file__).resolve().parents[2] / "experiments" / "default.toml"
+DEFAULT = Path(__file__).resolve().parents[3] / "experiments" / "default.toml"
 
 
 def arguments(*argv: str) -> argparse.Namespace:

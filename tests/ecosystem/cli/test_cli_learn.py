@@ -15,7 +15,7 @@ from rerun.chunk import RrdReader
 from ecosystem.cli.main import main
 from tests.ecosystem.rrd_reading import view_origins
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 CHEAP = ["--evaluations", "3", "--seconds", "1", "--seed", "1"]
 
 
