@@ -17,12 +17,15 @@ from ecosystem.life.individual import Conception
 from genome.genotype import Genotype
 from tests.ecosystem.evolve_fakes import NOT_DEVELOPED, fake_body, fake_brain
 
+GENOTYPE = Genotype(body=fake_body([0, 0, 0]), brain=fake_brain([0.0, 0.0, 0.0]))
+"""The genotype of every fake resident."""
+
 
 def resident(i: int, *, adult: bool = True, fitness: float = 1.0, born_s: float = 0.0,
              parents: tuple[int, ...] = ()) -> Resident:
     """A resident whose fitness is ``fitness`` (adult: one adult window at that speed)."""
-    r = Resident(id=i, parents=parents, origin="initial", born_s=born_s, body_json="{}",
-                 brain_json="{}", plan=None, brain=None, born_candidate=None, descriptors={})
+    r = Resident(id=i, parents=parents, origin="initial", born_s=born_s, genotype=GENOTYPE,
+                 plan=None, brain=None, born_candidate=None, descriptors={})
     r.phase = ADULT if adult else INFANT
     if adult:
         r.adult_windows.append(fitness)

@@ -20,9 +20,9 @@ placement (:class:`~ecosystem.life.arena.streams.ArenaStream`). The same seed gi
 run.
 
 **Genotypes.** A conception carries its genotype as a value and the one development of its body
-(:class:`~ecosystem.life.individual.Conception`); the arena keeps, for every living resident, the
-genotype it passes on to a child (:attr:`ArenaState.heritage`: the born one, with the learned
-brain genome once it matured in a lamarckian run), and hands parents to the breeder as
+(:class:`~ecosystem.life.individual.Conception`); every resident holds its genotype and, once it
+has matured, its learned brain genome (:meth:`~ecosystem.life.arena.resident.Resident.passed_on`
+is what a child inherits), and the arena hands parents to the breeder as
 :class:`~ecosystem.life.inheritance.Parent` values. JSON text appears only in the stored rows.
 
 **Checkpoints and resume.** A checkpoint is the pickled :class:`ArenaState` with the world's
@@ -41,7 +41,7 @@ from __future__ import annotations
 import math
 import pickle
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
@@ -63,9 +63,7 @@ from ecosystem.life.reproduction import Breeder
 from ecosystem.life.windows import WindowLearning
 from ecosystem.sim.arena import ArenaSettings, ArenaSnapshot, ArenaWorld
 from ecosystem.sim.episode import CHECK_HZ, EpisodeSettings
-from genome.brain_genome import brain_genome_to_json
 from genome.errors import TolError
-from genome.genotype import Genotype
 
 CENSUS_INTERVAL_S = 1.0
 """Simulated time between two census rows (s)."""
@@ -93,8 +91,6 @@ class ArenaState:
 
     config: ArenaConfig
     residents: dict[int, Resident] = field(default_factory=dict)
-    heritage: dict[int, Genotype] = field(default_factory=dict)
-    """For every resident: the genotype it passes on to a child (see the module doc)."""
     scheme: CentralSelection | AutonomousReproduction | None = None
     next_id: int = 0
     next_seq: int = 0
@@ -268,10 +264,7 @@ class Arena:
         resident.phase = ADULT
         resident.infancy_fitness = float(learning.best_fitness)
         learned = resident.brain.learned_genome(learning.best_parameters)
-        resident.learned_json = brain_genome_to_json(learned)
-        if passes_on_learning(self.config.experiment.inheritance):
-            heritage = self.state.heritage
-            heritage[resident.id] = replace(heritage[resident.id], brain=learned)
+        resident.learned = learned
         self.world.set_controller(resident.id, self._adult_controller(resident))
         self.emit("mature", resident.id, (), infancy_fitness=resident.infancy_fitness)
 
@@ -325,7 +318,8 @@ class Arena:
                                            slot=individual_id)
 
     def _parent(self, resident: Resident) -> Parent:
-        return Parent(id=resident.id, genotype=self.state.heritage[resident.id],
+        inherited = passes_on_learning(self.config.experiment.inheritance)
+        return Parent(id=resident.id, genotype=resident.passed_on(learning_inherited=inherited),
                       fitness=resident.fitness)
 
     def give_birth(self, conception: Conception, placement: Placement,
@@ -339,7 +333,6 @@ class Arena:
         self.world.add(resident.id, resident.plan, x_m=placement.x_m, y_m=placement.y_m,
                        yaw_rad=placement.yaw_rad)
         self.residents[resident.id] = resident
-        self.state.heritage[resident.id] = conception.genotype
         if origin != "initial":
             self.state.births += 1
         self.emit("birth", resident.id, resident.parents, origin=origin,
@@ -353,10 +346,9 @@ class Arena:
         if not body.plan.active_joints:
             raise EmbodimentError("brain: the body has no active joint")
         born = body.born_parameters()
-        body_json, brain_json = conception.genotype_json
         resident = Resident(
             id=conception.id, parents=conception.parents, origin=origin, born_s=self.time_s,
-            body_json=body_json, brain_json=brain_json, plan=body.plan,
+            genotype=conception.genotype, plan=body.plan,
             brain=body.brain, born_candidate=born, descriptors=describe(body.plan),
         )
         if self.config.experiment.inheritance == "darwinian":
@@ -381,7 +373,6 @@ class Arena:
 
     def kill(self, resident_id: int, cause: str) -> None:
         resident = self.residents.pop(resident_id)
-        del self.state.heritage[resident_id]
         self.world.remove(resident_id)
         self.state.deaths += 1
         detail = {"cause": cause, "age_s": resident.age_s(self.time_s), "fitness": resident.fitness}

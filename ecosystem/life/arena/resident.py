@@ -2,7 +2,8 @@
 
 Life of a resident (all times simulated seconds):
 
-1. **Birth**: placed in the arena, it rests with its servos at zero for ``arena.settle_s``.
+1. **Birth**: conceived with a genotype (a value; JSON only in its stored row), placed in the
+   arena, it rests with its servos at zero for ``arena.settle_s``.
 2. **Infancy** (not in darwinian runs, nor for a body without brain parameters): its learner's
    candidates run one per *window* of ``arena.window_s`` on its own life (:mod:`ecosystem.life.
    windows`), ``infancy.evaluations`` windows in all. A window's fitness is the planar speed of
@@ -18,13 +19,15 @@ yet *measured* and never chosen as a parent).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from ecosystem.experiment.arena_rows import ArenaIndividual
 from ecosystem.life.windows import WindowLearning
+from genome.brain_genome import BrainGenome, brain_genome_to_json
+from genome.genotype import Genotype, genotype_to_json
 
 INFANT = "infant"
 ADULT = "adult"
@@ -39,8 +42,8 @@ class Resident:
     origin: str
     """``initial``, ``birth`` or ``reseed``."""
     born_s: float
-    body_json: str
-    brain_json: str
+    genotype: Genotype
+    """As conceived."""
     plan: Any
     brain: Any
     """The brain the candidates are for (a direct spec, or the direct spec a CPPN fills)."""
@@ -49,7 +52,9 @@ class Resident:
     descriptors: dict[str, float]
     learning: WindowLearning | None = None
     phase: str = INFANT
-    learned_json: str = ""
+    learned: BrainGenome | None = None
+    """The brain genome of what its infancy learned, once it has matured (None before, and
+    without learning)."""
     window_start_s: float = math.nan
     window_start_xy: tuple[float, float] = (0.0, 0.0)
     infancy_fitness: float = 0.0
@@ -90,8 +95,17 @@ class Resident:
     def age_s(self, now_s: float) -> float:
         return now_s - self.born_s
 
+    def passed_on(self, *, learning_inherited: bool) -> Genotype:
+        """The genotype a child inherits from it: as conceived, with the learned brain genome
+        once it has one if learning is inherited (lamarckian)."""
+        if learning_inherited and self.learned is not None:
+            return replace(self.genotype, brain=self.learned)
+        return self.genotype
+
     def record(self, *, died_s: float | None = None, cause: str | None = None) -> ArenaIndividual:
         """Its row in the arena store as of now."""
+        body_json, brain_json = genotype_to_json(self.genotype)
+        learned_json = brain_json if self.learned is None else brain_genome_to_json(self.learned)
         return ArenaIndividual(
             id=self.id,
             parents=self.parents,
@@ -99,9 +113,9 @@ class Resident:
             born_s=self.born_s,
             died_s=died_s,
             cause=cause,
-            body_genome=self.body_json,
-            brain_genome=self.brain_json,
-            learned_brain=self.learned_json or self.brain_json,
+            body_genome=body_json,
+            brain_genome=brain_json,
+            learned_brain=learned_json,
             fitness=self.fitness,
             infancy_fitness=self.infancy_fitness,
             windows=self.windows,

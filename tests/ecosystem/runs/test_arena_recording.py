@@ -25,14 +25,15 @@ from ecosystem.runs.arena_recording import (
     frame_origins,
     shape_sets,
 )
+from tests.ecosystem.arena_fakes import GENOTYPE
 
 Rows = dict[str, list[tuple[frozenset[str], float | None]]]
 
 
 def resident(robot_id: int, plan: BodyPlan, parents: tuple[int, ...] = (),
              origin: str = "initial") -> Resident:
-    return Resident(id=robot_id, parents=parents, origin=origin, born_s=0.0, body_json="{}",
-                    brain_json="{}", plan=plan, brain=None, born_candidate=None, descriptors={})
+    return Resident(id=robot_id, parents=parents, origin=origin, born_s=0.0, genotype=GENOTYPE,
+                    plan=plan, brain=None, born_candidate=None, descriptors={})
 
 
 def chunks(path: Path) -> Rows:
