@@ -208,7 +208,7 @@ def _diagonal_design(n: int, arrays: list[tuple[int, int]]) -> Design:
     raise LearnerError(f"learner {NAME!r}: no orthogonal array has {n} columns")
 
 
-class _Surface:
+class FittedSurface:
     """A fitted quadratic in design coordinates ``z in [-1, 1]^n``."""
 
     def __init__(self, z: np.ndarray, y: np.ndarray, model: str) -> None:
@@ -270,7 +270,7 @@ class SurrogateLearner(VectorLearner):
         self._center: np.ndarray | None = None
         self._center_fitness = -np.inf
         self._gradient: np.ndarray | None = None
-        self._surface: _Surface | None = None
+        self._surface: FittedSurface | None = None
 
     @property
     def phase(self) -> str:
@@ -306,7 +306,7 @@ class SurrogateLearner(VectorLearner):
         improved = self._adopt_best(batch, fitness)
         if self._phase == "design":
             z = np.array([self._to_design(u) for u in batch])
-            self._surface = _Surface(z, fitness, self.design.model)
+            self._surface = FittedSurface(z, fitness, self.design.model)
             self._phase = "argmax"
         elif self._phase == "argmax":
             self._phase = "probe"

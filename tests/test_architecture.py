@@ -210,6 +210,33 @@ def test_dependencies_point_one_way(package: str) -> None:
     assert not offenders, "\n".join(offenders)
 
 
+def private_imports(source: str) -> list[str]:
+    """``module._name`` for every private name that ``source`` imports from a project module."""
+    found = []
+    for node in _import_nodes(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module is not None:
+            top = node.module.split(".")[0]
+            if top in PACKAGES or top == "tests":
+                found += [f"{node.module}.{alias.name}" for alias in node.names
+                          if alias.name.startswith("_") and not alias.name.startswith("__")]
+    return found
+
+
+def test_private_imports_are_found() -> None:
+    source = "from ecosystem.sim.world import World, _disconnect\nfrom os import _exit\n"
+    assert private_imports(source) == ["ecosystem.sim.world._disconnect"]
+
+
+def test_no_module_imports_another_modules_private_names() -> None:
+    offenders = [
+        f"{path.relative_to(ROOT)} imports {name}"
+        for folder in (*PACKAGES, "tests", "benchmarks")
+        for path in source_files(folder)
+        for name in private_imports(path.read_text(encoding="utf-8"))
+    ]
+    assert not offenders, "\n".join(offenders)
+
+
 def test_every_ecosystem_folder_is_a_known_layer() -> None:
     folders = {p.name for p in (ROOT / "ecosystem").iterdir() if (p / "__init__.py").exists()}
     files = {p.stem for p in (ROOT / "ecosystem").glob("*.py")}

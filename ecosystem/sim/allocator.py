@@ -34,7 +34,7 @@ TRIM_THRESHOLD_BYTES = 256 * 1024 * 1024
 
 def keep_freed_memory() -> bool:
     """Set this process's allocator to keep freed chunks for reuse; whether it could (glibc)."""
-    if not _glibc():
+    if not runs_on_glibc():
         return False
     libc = ctypes.CDLL(None)  # the process's own symbols, glibc's among them
     trim = libc.mallopt(M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES)
@@ -42,11 +42,12 @@ def keep_freed_memory() -> bool:
     return bool(trim and mmap)
 
 
-def _glibc() -> bool:
+def runs_on_glibc() -> bool:
+    """Whether this process runs on the GNU C library (whose allocator the setting tunes)."""
     try:
         return os.confstr("CS_GNU_LIBC_VERSION") is not None
     except (ValueError, OSError, AttributeError):  # not a glibc system
         return False
 
 
-__all__ = ["MMAP_THRESHOLD_BYTES", "TRIM_THRESHOLD_BYTES", "keep_freed_memory"]
+__all__ = ["MMAP_THRESHOLD_BYTES", "TRIM_THRESHOLD_BYTES", "keep_freed_memory", "runs_on_glibc"]

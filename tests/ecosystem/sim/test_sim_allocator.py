@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from ecosystem.sim.allocator import _glibc
+from ecosystem.sim.allocator import runs_on_glibc
 
 EPISODES_SCRIPT = """
 import json, resource, sys
@@ -39,7 +39,7 @@ def page_faults_per_episode(mode: str) -> list[int]:
     return [int(n) for n in json.loads(done.stdout.strip().splitlines()[-1])]
 
 
-@pytest.mark.skipif(not _glibc(), reason="the setting is glibc's")
+@pytest.mark.skipif(not runs_on_glibc(), reason="the setting is glibc's")
 def test_later_worlds_reuse_the_memory_of_earlier_ones() -> None:
     kept = page_faults_per_episode("kept")
     default = page_faults_per_episode("default")
