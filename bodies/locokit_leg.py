@@ -126,7 +126,7 @@ class LegFitnessWeights:
     The paper found its extremes by separate optimizations of each term (A_max = 10253 mm^2,
     S_max = 139 mm, L_min = 370 mm for its leg). Ours come from the same procedure for this
     leg topology and :class:`LegLimits`: three 100-iteration SPSA runs from the manual leg, one
-    per term (``tol locokit leg-extremes --seed 0``, about 1.5 min). The defaults are that
+    per term (``tol locokit leg-extremes --seed 0``). The defaults are that
     command's result rounded to mm^2 and 0.1 mm; a slow test in
     ``tests/ecosystem/studies/test_locokit_life.py`` reruns it and fails when they drift apart.
     """

@@ -6,8 +6,7 @@ from __future__ import annotations
 import sys
 
 LARGE_SIMULATED_S = 24 * 3600.0
-"""Requests above one day of simulated time get the note (on 2 cores, roughly a day of wall
-time or more)."""
+"""Requests above one day of simulated time (s) get the note."""
 
 
 def simulated_seconds(episodes: int, episode_s: float, settle_s: float = 1.0) -> float:

@@ -7,9 +7,8 @@ ship it to a worker; :func:`evaluate` is a top-level function, importable by nam
 A result never depends on which worker ran it or on what it ran before. Episodes run one after
 the other may share one :class:`~ecosystem.sim.world.World`, which every episode resets: the
 results are bit-identical to fresh worlds, and the episodes skip opening a physics client and
-its ground: 3-6 ms (2-4 %) of a 4-s gecko episode in a process that keeps freed memory, as
-``tol``'s processes do, and 24-31 ms (15-16 %) in one that does not (``python
-benchmarks/bench_episode.py --seconds 4 --repeats 15 [--keep-freed-memory]``). A caller hands
+its ground (what that saves: ``python benchmarks/bench_episode.py --seconds 4 --repeats 15
+[--keep-freed-memory]``, in docs/results.md). A caller hands
 :func:`evaluate` its World; workers run :func:`evaluate_in_kept_world`, which keeps one World
 per thread of the worker process for its next task (the only thing a worker keeps between
 tasks; its client disconnects when the thread ends).

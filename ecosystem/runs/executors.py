@@ -10,7 +10,7 @@ All evaluation work of the ecosystem (infancy batches, population births) goes t
   breaks; the executor then builds a new pool and resubmits every task that had not finished, up
   to ``retries`` times per task. The death of the forkserver itself is the same: the pool breaks,
   the next pool starts a new forkserver; a pool that cannot start its processes is rebuilt a few
-  times and then fails the task with :class:`ExecutorError`, so no helper's death hangs a run.
+  times and then fails the task with :class:`ExecutorError`, so no worker's death hangs a run.
   The processes start together at the first submit (never for an executor that gets no work)
   and live as long as the pool; how they start (one BLAS thread, imports done once, the user's
   script not re-run, ``tol``'s fork server started early with the imports done) is
