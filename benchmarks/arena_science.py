@@ -1,4 +1,4 @@
-"""The arena's scientific claims, over several seeds: what the README's arena figures come from.
+"""The arena's scientific claims over several seeds: the arena figures of docs/results.md.
 
     python benchmarks/arena_science.py central [--seeds 1 2 3 4 5] [--workers 2] [--out DIR]
     python benchmarks/arena_science.py autonomous [--seeds 1] [--workers 2] [--out DIR]

@@ -1,4 +1,4 @@
-"""The hexapod experiments of paper 002 over several seeds (the numbers of the README).
+"""The hexapod experiments of paper 002 over several seeds (the numbers of docs/results.md).
 
     python benchmarks/hexapod_experiments.py --part automaton|ga|coop-q|tripod
            [--seeds 1 2 3 4 5] [--generations N] [--episodes 300]

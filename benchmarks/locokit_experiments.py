@@ -1,4 +1,4 @@
-"""All LocoKit experiments of paper 000 in one run (the numbers of the README).
+"""All LocoKit experiments of paper 000 in one run (the numbers of docs/results.md).
 
     python benchmarks/locokit_experiments.py [--out locokit_results.json] [--rrd life.rrd]
                                              [--iterations 100] [--trials 5] [--workers K]

@@ -78,7 +78,7 @@ def quadruped_plan(design: QuadrupedDesign = QuadrupedDesign()) -> BodyPlan:
     ``design.loop_max_force_n`` (300 N, about 4x what an actuator can push through its crank
     pin; the cap is never reached in walking). Position drift is corrected with Bullet's
     error-reduction parameter ``erp``: the LocoKit experiments set it to 0.8
-    (``ecosystem.studies.locokit.GaitSettings.loop_erp``; Bullet's default of 0.2 lets
+    (``ecosystem.studies.locokit.robot.GaitSettings.loop_erp``; Bullet's default of 0.2 lets
     a knee open by up to 5 cm when a foot strikes). With 0.8 the two copies of a knee stay
     within 8 mm of each other (typically 1 mm) over 10 s of trotting
     (``tests/ecosystem/test_locokit_life.py``).

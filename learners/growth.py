@@ -4,8 +4,8 @@ For spline brains the number of control points grows during learning (Revolve: f
 one more every N evaluations). Learners may not import brains, so the option
 ``growth=Growth(every_evaluations=N, resample=f)`` of ``power`` and ``power-es`` takes a
 picklable callable ``f`` that maps a parameter vector to the longer vector of the next stage
-(e.g. a small class wrapping ``brains.spline.resample(params, n_new)`` with the body's joint
-count). After every ``N``-th evaluation the learner resamples its current policy, its ranking
+(e.g. ``brains.spline.SplineResampler``, which adds one control point to each of the body's
+joints). After every ``N``-th evaluation the learner resamples its current policy, its ranking
 or population and its bounds (``low`` and ``high`` are resampled by ``f`` too, which keeps
 per-joint constant bounds constant) and asks for longer vectors from then on; ``max_growths``
 limits the stages. The same step is callable directly:

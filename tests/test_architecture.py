@@ -308,7 +308,7 @@ def test_a_module_that_names_its_own_preload_is_no_circle(tmp_path: Path) -> Non
 
 def test_layer_check_flags_an_upward_import() -> None:
     graph = nx.DiGraph([("ecosystem.sim.episode", "ecosystem.runs.recorder"),
-                        ("ecosystem.runs.recorder", "ecosystem.sim.kinematics")])
+                        ("ecosystem.runs.recorder", "ecosystem.sim.outcome")])
     assert layer_offenders(graph) == [
         "ecosystem.sim.episode (sim) imports ecosystem.runs.recorder (runs)"
     ]

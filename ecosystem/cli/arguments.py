@@ -3,7 +3,7 @@
 A value out of range raises :class:`argparse.ArgumentTypeError`, which argparse turns into one
 usage line and ``error: argument --seed: ...`` on stderr with exit code 2, before any work starts.
 
-Valid ranges (the README's "Reliability" section lists them per option):
+Valid ranges (docs/reliability.md, "Valid ranges", lists them per option):
 
 * seeds: integers in [0, 2**63);
 * counts (evaluations, iterations, trials, ids, modules): integers in [1, :data:`MAX_COUNT`];

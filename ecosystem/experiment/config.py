@@ -133,7 +133,7 @@ class InfancyConfig:
     individuals are evaluated once, as born). ``options`` override the learner's tuned options
     for the brain (``ecosystem.life.learner_setup.TUNED_OPTIONS``); a run stores the merged ones.
     The default learner is RL PoWER (paper 001), chosen by measuring the default experiment with
-    each learner (README, "Mature life").
+    each learner (docs/results.md, "Mature life: the default experiment").
     """
 
     learner: str = "power"

@@ -5,7 +5,7 @@ the run, its parents, its :class:`~genome.genotype.Genotype` and the :class:`Dev
 body genome into a body plan with the brain made for it, the one development of its life) and
 *lives* in a worker (:func:`live`): its brain genome is expressed on that brain, it learns in
 infancy (unless the run is darwinian) and the result comes back as a :class:`~ecosystem.
-experiment.store.IndividualRow`, which the main process commits. The genotype becomes JSON text
+experiment.run_rows.IndividualRow`, which the main process commits. The genotype becomes JSON text
 only there, in the row (and in an infancy checkpoint).
 
 **Randomness.** Every random draw of an individual comes from its own stream,

@@ -130,7 +130,7 @@ def run_evolution(
     ``progress`` is called after every birth; ``viewer`` is a Rerun viewer the recording
     streams to as well; ``reporter`` is told as the run starts. Errors are
     :class:`genome.errors.TolError`s (:class:`ConfigError`,
-    :class:`~ecosystem.experiment.store.StoreError`, ...) and a refused run leaves ``run_dir``
+    :class:`~ecosystem.experiment.store_error.StoreError`, ...) and a refused run leaves ``run_dir``
     as it was.
     """
     _refuse_inside_a_starting_worker()

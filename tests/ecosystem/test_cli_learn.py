@@ -141,7 +141,8 @@ def test_best_parameters_of_a_run_restart_a_run(
 @pytest.mark.slow
 @pytest.mark.parametrize("learner", ["spsa", "power", "es", "cmaes"])
 def test_learning_beats_the_born_gait_on_gecko(learner: str) -> None:
-    """The README's learning run: 100 evaluations of 30 s (about 2-5 minutes each on 2 cores)."""
+    """The learning run of docs/infancy.md ("Check"): 100 evaluations of 30 s (about 2-5
+    minutes each on 2 cores)."""
     done = run_tol("learn", "gecko", "--brain", "cpg", "--learner", learner, "--evaluations",
                    "100", "--seconds", "30", "--seed", "1", "--json")
     assert done.returncode == 0, done.stderr

@@ -257,7 +257,7 @@ def test_default_evolve_with_no_arguments_raises_the_mean_and_keeps_the_best(
 ) -> None:
     """The default experiment: ``tol evolve`` alone (a few minutes on 2 cores). Its mu+lambda
     population's mean rises; its best (7.21 cm/s, born in generation 0) is kept, not beaten
-    in 5 generations (the README's table)."""
+    in 5 generations (the table of docs/evolution.md)."""
     monkeypatch.chdir(tmp_path)
     assert main(["evolve"]) == 0
     run_dir = tmp_path / "runs" / "default-1"

@@ -6,8 +6,8 @@ The cases are generated, not listed by hand: every number option of every comman
 values of :data:`NUMBER_VALUES` that fall outside its documented range; every config key gets
 its out-of-range values; every JSON input gets the malformed texts of :data:`BAD_JSON`; every
 output option gets the bad paths of :func:`bad_outputs`; every brain gets out-of-bounds
-parameters. ``pytest tests/ecosystem/test_hostile_inputs.py -q`` runs them all (the README's
-"Reliability" section gives the counts per class).
+parameters. ``pytest tests/ecosystem/test_hostile_inputs.py -q`` runs them all (docs/reliability.md,
+"The hostile-input suite", gives the counts per class).
 """
 
 from __future__ import annotations

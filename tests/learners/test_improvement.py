@@ -4,7 +4,7 @@ Setting (see ``learner_problems.py``): 4 parameters, the learner's default optio
 N(0, 0.1^2) on every evaluation, a budget of 100 evaluations (whole batches only). The factor is
 ``f(x0) / f(best)`` (noise-free values; all problems have maximum 0 off-centre), and
 :data:`FACTORS` is the documented minimum: it holds for seeds 0-19 (the slow test checks all 20,
-the default test seeds 0-2). The README table quotes these numbers.
+the default test seeds 0-2). The table of docs/learners.md quotes these numbers.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ are broken by :func:`~ecosystem.studies.hexapod.stepping.stepping_credit` (in [0
 selection value is ``eq1 + credit / (2 I)``, and eq. 1 moves in steps of 1 / I, so a table
 with a higher eq. 1 always ranks first. The number reported is eq. 1 alone, of the best table.
 From random tables the GA first makes legs step on from the stance configurations, falls on a
-tripod cycle, and from then on climbs on eq. 1 itself (README).
+tripod cycle, and from then on climbs on eq. 1 itself (docs/results.md, "Paper 002").
 
 Speed: a table's whole transition map over the I configurations is computed once
 (:func:`transition_maps`, vectorized over the population), then every initial configuration is
