@@ -7,7 +7,7 @@ values of :data:`NUMBER_VALUES` that fall outside its documented range; every co
 its out-of-range values; every JSON input gets the malformed texts of :data:`BAD_JSON`; every
 output option gets the bad paths of :func:`bad_outputs`; every brain gets out-of-bounds
 parameters. ``pytest tests/ecosystem/cli/test_hostile_inputs.py -q`` runs them all
-(docs/reliability.md gives the counts per class).
+(docs/reliability.md, "The hostile-input suite", gives the counts per class).
 """
 
 from __future__ import annotations
