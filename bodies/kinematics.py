@@ -3,16 +3,18 @@
 A *link motion* is the rigid transform that carries a point ``x`` of the link at the plan's
 development pose to ``R @ x + t``. :func:`link_motions` walks the plan's joint tree once per pose
 (product of exponentials over the joint axes and anchors at the development pose, base fixed);
-:func:`trajectory_link_motions` places those motions on a recorded base trajectory, which is
-what a recording made after the fact uses. Passive and fixed joints stay at angle 0.
+:func:`trajectory_link_motions` gives them for a recorded base trajectory, vectorized over its
+samples with scipy's rotations, which is what a recording made after the fact uses. Passive and
+fixed joints stay at angle 0.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from bodies.plan import BodyPlan
-from bodies.rotations import axis_angle_matrix, matrices_to_quats, quat_to_matrix
+from bodies.rotations import axis_angle_matrix
 
 
 def link_motions(plan: BodyPlan, angles_rad: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -47,22 +49,31 @@ def trajectory_link_motions(
 ) -> np.ndarray:
     """(n, L, 7) link motions (translation m, quaternion xyzw) of n samples of a base
     trajectory: the base link's centre of mass (n, 3; world), its frame's orientation (n, 4)
-    and the active joint angles (n, n_active; rad)."""
+    and the active joint angles (n, n_active; rad). Vectorized over the samples."""
     positions = np.asarray(base_positions_m, dtype=float).reshape(-1, 3)
-    n, n_links = len(positions), len(plan.links)
+    n = len(positions)
     angles = np.asarray(joint_angles_rad, dtype=float).reshape(n, -1)
-    orientations = np.asarray(base_orientations_xyzw, dtype=float).reshape(n, 4)
-    base_com = np.asarray(plan.links[0].com_m, dtype=float)
-    rotations = np.empty((n, n_links, 3, 3))
-    motions = np.empty((n, n_links, 7))
-    for k in range(n):
-        chain = link_motions(plan, angles[k])
-        base = quat_to_matrix(tuple(orientations[k]))  # type: ignore[arg-type]
-        local_r = np.array([r for r, _ in chain])
-        local_t = np.array([t for _, t in chain])
-        rotations[k] = np.einsum("ij,ljk->lik", base, local_r)
-        motions[k, :, :3] = local_t @ base.T + (positions[k] - base @ base_com)
-    motions[..., 3:] = matrices_to_quats(rotations.reshape(-1, 3, 3)).reshape(n, n_links, 4)
+    motions = np.empty((n, len(plan.links), 7))
+    if n == 0:
+        return motions
+    active_column = {j.child_link: k for k, j in enumerate(plan.active_joints)}
+    base_rotation = Rotation.from_quat(np.asarray(base_orientations_xyzw).reshape(n, 4))
+    rotations: list[Rotation] = [base_rotation]
+    translations = [positions - rotations[0].apply(np.asarray(plan.links[0].com_m, dtype=float))]
+    for joint in plan.joints:
+        column = active_column.get(joint.child_link)
+        theta = angles[:, column] if column is not None and joint.kind != "fixed" else np.zeros(n)
+        axis = np.asarray(joint.axis, dtype=float)
+        local = Rotation.from_rotvec(theta[:, None] * axis[None, :])
+        center = np.asarray(joint.position_m, dtype=float)
+        parent_rotation = rotations[joint.parent_link]
+        parent_translation = translations[joint.parent_link]
+        rotations.append(parent_rotation * local)
+        offset = parent_rotation.apply(center - local.apply(center))
+        translations.append(offset + parent_translation)
+    for index, (rotation, translation) in enumerate(zip(rotations, translations, strict=True)):
+        motions[:, index, :3] = translation
+        motions[:, index, 3:] = rotation.as_quat()
     return motions
 
 

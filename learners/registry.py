@@ -46,16 +46,16 @@ class LearnerEntry:
 REGISTRY: dict[str, LearnerEntry] = {
     entry.name: entry
     for entry in (
-        LearnerEntry(name="spsa", candidates="vector", make=SpsaLearner),
-        LearnerEntry(name="power", candidates="vector", make=PowerLearner),
-        LearnerEntry(name="power-es", candidates="vector", make=PowerEsLearner),
-        LearnerEntry(name="es", candidates="vector", make=OnePlusOneEs),
-        LearnerEntry(name="annealing", candidates="vector", make=SimulatedAnnealing),
-        LearnerEntry(name="hillclimb", candidates="vector", make=HillClimber),
-        LearnerEntry(name="surrogate", candidates="vector", make=SurrogateLearner),
-        LearnerEntry(name="cmaes", candidates="vector", make=CmaEsLearner),
-        LearnerEntry(name="neat", candidates="cppn", make=NeatLearner),
-        LearnerEntry(name="ga", candidates="table", make=TableGA),
+        LearnerEntry(name=SpsaLearner.name, candidates="vector", make=SpsaLearner),
+        LearnerEntry(name=PowerLearner.name, candidates="vector", make=PowerLearner),
+        LearnerEntry(name=PowerEsLearner.name, candidates="vector", make=PowerEsLearner),
+        LearnerEntry(name=OnePlusOneEs.name, candidates="vector", make=OnePlusOneEs),
+        LearnerEntry(name=SimulatedAnnealing.name, candidates="vector", make=SimulatedAnnealing),
+        LearnerEntry(name=HillClimber.name, candidates="vector", make=HillClimber),
+        LearnerEntry(name=SurrogateLearner.name, candidates="vector", make=SurrogateLearner),
+        LearnerEntry(name=CmaEsLearner.name, candidates="vector", make=CmaEsLearner),
+        LearnerEntry(name=NeatLearner.name, candidates="cppn", make=NeatLearner),
+        LearnerEntry(name=TableGA.name, candidates="table", make=TableGA),
     )
 }
 """Every ask/tell learner by name, in the order of the documentation."""

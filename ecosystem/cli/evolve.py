@@ -72,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
     from ecosystem.runs.evolution import requested_config
 
     viewer = requested_viewer(args)
-    overrides, source = cli_overrides(args), _config_source(args)
+    overrides = cli_overrides(args)
+    source = _config_source(args, overrides)
     base = args.config if args.config is not None else EvolveConfig()
     requested = requested_config(base, overrides, source)
     directory = args.run if args.run is not None else default_run_directory(requested)
@@ -109,10 +110,10 @@ def default_run_directory(config: EvolveConfig) -> Path:
     return Path("runs") / f"{config.experiment.name}-{config.experiment.seed}"
 
 
-def _config_source(args: argparse.Namespace) -> str:
+def _config_source(args: argparse.Namespace, overrides: dict[str, Any]) -> str:
     """What an error in the requested config names: the file (or the default) and the CLI."""
     source = str(args.config) if args.config is not None else "default experiment"
-    return f"{source} + command line" if cli_overrides(args) else source
+    return f"{source} + command line" if overrides else source
 
 
 class _EvolveReporter(RunReporter):

@@ -115,19 +115,20 @@ class ArenaStore:
         if not database.is_file():
             raise StoreError(f"{path}: no arena run here (no {DB_NAME})")
         lock = RunLock.acquire(path / LOCK_NAME) if write else None
+        store: ArenaStore | None = None
         try:
             connection = (connect_for_writing(database, create=False) if write
                           else connect_read_only(database))
             store = cls(path, connection, lock)
             kind = store.meta().get("kind")
-        except sqlite3.DatabaseError as error:
-            if lock is not None:
+        except (sqlite3.DatabaseError, StoreError) as error:
+            if store is not None:
+                store.close()  # releases the lock too
+            elif lock is not None:
                 lock.release()
+            if isinstance(error, StoreError):
+                raise
             raise StoreError(f"{database}: damaged database ({error})") from None
-        except StoreError:
-            if lock is not None:
-                lock.release()
-            raise
         if kind != "arena":
             store.close()
             raise StoreError(f"{path}: not an arena run (kind {kind!r})")

@@ -33,7 +33,7 @@ from dataclasses import dataclass, replace
 from ecosystem.experiment.config import INHERITANCE_MODES, Inheritance
 from ecosystem.experiment.run_rows import IndividualRow
 from ecosystem.experiment.typed_toml import ConfigError
-from genome.brain_genome import brain_genome_from_json
+from genome.brain_genome import BrainGenome, brain_genome_from_json
 from genome.genotype import Genotype
 
 
@@ -61,13 +61,21 @@ def passes_on_learning(mode: Inheritance) -> bool:
     return check_mode(mode) == "lamarckian"
 
 
+def passed_on(born: Genotype, learned: BrainGenome | None, mode: Inheritance) -> Genotype:
+    """The genotype a child inherits from a parent born ``born`` that learned ``learned`` (None:
+    not yet, or nothing): with the learned brain genome when ``mode`` passes learning on."""
+    if learned is not None and passes_on_learning(mode):
+        return replace(born, brain=learned)
+    return born
+
+
 def parent_from_row(row: IndividualRow, born: Genotype, mode: Inheritance) -> Parent:
     """The stored individual ``row`` (of genotype ``born``) as a parent under ``mode``: the
     learned brain genome is read from the row when the child inherits it."""
+    learned = None
     if passes_on_learning(mode):
         learned = brain_genome_from_json(row.learned_brain, f"individual {row.id} learned brain")
-        born = replace(born, brain=learned)
-    return Parent(id=row.id, genotype=born, fitness=row.fitness)
+    return Parent(id=row.id, genotype=passed_on(born, learned, mode), fitness=row.fitness)
 
 
-__all__ = ["Parent", "check_mode", "parent_from_row", "passes_on_learning"]
+__all__ = ["Parent", "check_mode", "parent_from_row", "passed_on", "passes_on_learning"]

@@ -335,7 +335,7 @@ class ArenaWorld:
                           rules=episode.validity_rules)
 
     def _base_position(self, robot: ArenaRobot) -> tuple[float, float, float]:
-        position, _ = self.world.call("getBasePositionAndOrientation", robot.body.body_id)
+        position = robot.drive.base_pose()[0]
         return (float(position[0]), float(position[1]), float(position[2]))
 
     def close(self) -> None:

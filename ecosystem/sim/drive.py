@@ -37,7 +37,6 @@ class RobotDrive:
         self, world: World, body: BuiltBody, *, position_gain: float, rules: ValidityRules
     ):
         pb = world.pybullet
-        self.body = body
         self.rules = rules
         self.joints = list(body.joint_indices)
         self.read = self.joints + list(body.passive_joint_indices)

@@ -351,7 +351,7 @@ class Simulation:
     ) -> None:
         row = samples.add(t, pose, angles, targets)
         if samples.links is not None:
-            samples.links[row] = link_frames(self.world, self.body)
+            samples.links[row] = link_frames(self.world, self.body, pose)
 
     def _link_motions(self, frames: np.ndarray) -> np.ndarray:
         """(n, L, 7) rigid motions (translation, quaternion) from the development pose.

@@ -12,6 +12,7 @@ The per-control-step reads (joints, base pose) are :class:`~ecosystem.sim.drive.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -60,12 +61,17 @@ def write_robot_state(world: World, body: BuiltBody, state: RobotState) -> None:
         world.call("resetJointState", body.body_id, index, angle, velocity)
 
 
-def link_frames(world: World, body: BuiltBody) -> np.ndarray:
+def link_frames(
+    world: World, body: BuiltBody, base_pose: tuple[Any, Any] | None = None
+) -> np.ndarray:
     """(L, 7) world pose (position m, quaternion xyzw) of every link of ``body``'s plan now:
-    the base's centre of mass and inertial frame first, then every other link's frame."""
+    the base's centre of mass and inertial frame first (``base_pose`` when the caller has just
+    read it), then every other link's frame."""
     n_links = len(body.plan.links)
     frames = np.empty((n_links, 7))
-    position, orientation = world.call("getBasePositionAndOrientation", body.body_id)
+    if base_pose is None:
+        base_pose = world.call("getBasePositionAndOrientation", body.body_id)
+    position, orientation = base_pose
     frames[0, :3] = position
     frames[0, 3:] = orientation
     if n_links > 1:

@@ -44,10 +44,11 @@ def _make(name: str, plan: BodyPlan) -> BrainSpec:
     return make_brain(name, plan, **options)
 
 
-def test_the_lists_of_brains_are_the_entries_by_body() -> None:
-    assert all(name == entry.name for name, entry in BRAINS.items())
-    assert tuple(name for name, entry in BRAINS.items() if entry.body is None) == BRAIN_NAMES
-    assert tuple(name for name, entry in BRAINS.items() if entry.body is not None) == BODY_BRAINS
+def test_the_brains_for_any_body_and_for_one_body_are_these() -> None:
+    assert BRAIN_NAMES == ("cpg", "hopf", "sine", "spline", "cppn-cpg", "cppn-spline", "hyperneat")
+    assert BODY_BRAINS == ("ca", "walking-engine")
+    assert {name: BRAINS[name].body for name in BODY_BRAINS} == {"ca": "hexapod",
+                                                                 "walking-engine": "biped"}
 
 
 @pytest.mark.parametrize("name", BRAINS)

@@ -61,15 +61,13 @@ KIND_PROBLEMS: dict[str, KindProblem] = {
 }
 
 
-def test_the_lists_of_learners_are_the_entries_by_candidate_kind() -> None:
-    assert tuple(REGISTRY) == LEARNER_NAMES
-    assert all(name == entry.name for name, entry in REGISTRY.items())
-    by_kind = {kind: tuple(n for n, e in REGISTRY.items() if e.candidates == kind)
-               for kind in KIND_PROBLEMS}
-    derived = {"vector": VECTOR_LEARNERS, "cppn": CPPN_LEARNERS, "table": TABLE_LEARNERS}
-    assert by_kind == derived
-    assert set(VECTOR_LEARNERS + CPPN_LEARNERS + TABLE_LEARNERS) == set(REGISTRY)
-    assert all(learner_genome_kind(n) == e.candidates for n, e in REGISTRY.items())
+def test_the_learners_by_candidate_kind_are_these() -> None:
+    assert VECTOR_LEARNERS == ("spsa", "power", "power-es", "es", "annealing", "hillclimb",
+                               "surrogate", "cmaes")
+    assert (CPPN_LEARNERS, TABLE_LEARNERS) == (("neat",), ("ga",))
+    assert LEARNER_NAMES == VECTOR_LEARNERS + CPPN_LEARNERS + TABLE_LEARNERS
+    assert [learner_genome_kind(n) for n in ("cmaes", "neat", "ga")] == ["vector", "cppn",
+                                                                         "table"]
     with pytest.raises(LearnerError, match="unknown learner 'nope' \\(known: spsa, power"):
         learner_genome_kind("nope")
 

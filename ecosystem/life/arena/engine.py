@@ -21,8 +21,8 @@ run.
 
 **Genotypes.** A conception carries its genotype as a value and the one development of its body
 (:class:`~ecosystem.life.individual.Conception`); every resident holds its genotype and, once it
-has matured, its learned brain genome (:meth:`~ecosystem.life.arena.resident.Resident.passed_on`
-is what a child inherits), and the arena hands parents to the breeder as
+has matured, its learned brain genome (what a child inherits of them:
+:func:`~ecosystem.life.inheritance.passed_on`), and the arena hands parents to the breeder as
 :class:`~ecosystem.life.inheritance.Parent` values. JSON text appears only in the stored rows.
 
 **Checkpoints and resume.** A checkpoint is the pickled :class:`ArenaState` with the world's
@@ -57,7 +57,7 @@ from ecosystem.life.arena.central import CentralSelection
 from ecosystem.life.arena.resident import ADULT, Resident, window_speed_cm_s
 from ecosystem.life.arena.streams import ArenaStream
 from ecosystem.life.individual import Conception, EmbodimentError, describe, embody
-from ecosystem.life.inheritance import Parent, passes_on_learning
+from ecosystem.life.inheritance import Parent, passed_on
 from ecosystem.life.learner_setup import make_infancy_learner
 from ecosystem.life.reproduction import Breeder
 from ecosystem.life.windows import WindowLearning
@@ -318,9 +318,9 @@ class Arena:
                                            slot=individual_id)
 
     def _parent(self, resident: Resident) -> Parent:
-        inherited = passes_on_learning(self.config.experiment.inheritance)
-        return Parent(id=resident.id, genotype=resident.passed_on(learning_inherited=inherited),
-                      fitness=resident.fitness)
+        genotype = passed_on(resident.genotype, resident.learned,
+                             self.config.experiment.inheritance)
+        return Parent(id=resident.id, genotype=genotype, fitness=resident.fitness)
 
     def give_birth(self, conception: Conception, placement: Placement,
                    origin: str) -> Resident | str:

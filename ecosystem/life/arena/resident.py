@@ -19,7 +19,8 @@ yet *measured* and never chosen as a parent).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -95,16 +96,14 @@ class Resident:
     def age_s(self, now_s: float) -> float:
         return now_s - self.born_s
 
-    def passed_on(self, *, learning_inherited: bool) -> Genotype:
-        """The genotype a child inherits from it: as conceived, with the learned brain genome
-        once it has one if learning is inherited (lamarckian)."""
-        if learning_inherited and self.learned is not None:
-            return replace(self.genotype, brain=self.learned)
-        return self.genotype
+    @cached_property
+    def genotype_json(self) -> tuple[str, str]:
+        """(body, brain) genome JSON of its genotype, for its stored rows (made once)."""
+        return genotype_to_json(self.genotype)
 
     def record(self, *, died_s: float | None = None, cause: str | None = None) -> ArenaIndividual:
         """Its row in the arena store as of now."""
-        body_json, brain_json = genotype_to_json(self.genotype)
+        body_json, brain_json = self.genotype_json
         learned_json = brain_json if self.learned is None else brain_genome_to_json(self.learned)
         return ArenaIndividual(
             id=self.id,
